@@ -1,8 +1,12 @@
-"""Shared test setup: a private compile cache per test session (never the user's)."""
+"""Shared test setup: a private compile cache per test session (never the user's); strict conservation guard."""
 
 import os
 
 import pytest
+
+# Every run in the suite must close its energy audit and keep its bounds (thermograph.simulate.guard):
+# a run that does not raises SimulationError, so no test passes on it. Subprocesses inherit it.
+os.environ["THERMOGRAPH_STRICT"] = "1"
 
 
 @pytest.fixture(autouse=True, scope="session")

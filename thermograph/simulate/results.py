@@ -46,6 +46,8 @@ class Result:
     events: list
     schedule: object
     _obs: dict | None = field(default=None, repr=False)
+    #: What the conservation guard found (:class:`~thermograph.simulate.guard.GuardReport`), set by simulate.
+    guard: object | None = field(default=None, repr=False)
 
     @property
     def observables(self) -> dict[str, np.ndarray]:
@@ -128,5 +130,6 @@ class Result:
             "audit": a.summary() if a is not None else None,
             "events": list(self.events),
             "bounds": self.bound_violations(),
+            "guard": self.guard.as_dict() if self.guard is not None else None,
             "final": {"T_degC": self.final_temperatures()},
         }

@@ -7,7 +7,9 @@
 - the integration also restarts at the jumps of step inputs;
 - every right-hand-side evaluation is checked for finite values; a fault stops
   the run with the simulated time, the nodes that went wrong and their last
-  good temperatures, and the results up to that time are kept.
+  good temperatures, and the results up to that time are kept;
+- every finished run passes the conservation guard (:mod:`thermograph.simulate.guard`:
+  energy closure and physical bounds), which raises in strict mode.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from scipy.optimize import brentq
 
 from thermograph.errors import SimulationError, ThermographError
 from thermograph.simulate.audit import make_audit
+from thermograph.simulate.guard import enforce
 from thermograph.simulate.inputs import Schedule
 from thermograph.simulate.results import Result, SolverStats
 
@@ -171,7 +174,9 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
         raise
     if progress is not None:
         progress(t_end, t_end)
-    return _assemble(model, schedule, ts, zs, ss, events_log, stats, wall0, x0, z0)
+    result = _assemble(model, schedule, ts, zs, ss, events_log, stats, wall0, x0, z0)
+    result.guard = enforce(result)  # closure and bounds of every run; raises in strict mode
+    return result
 
 
 _METHODS = {"BDF": BDF, "Radau": Radau, "LSODA": LSODA}
