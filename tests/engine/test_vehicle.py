@@ -40,12 +40,12 @@ def test_engine_point_at_120_kmh_in_top_gear_by_hand():
     # 8th gear 0.667 x final drive 2.80 = 1.8676; wheel 33.333/0.329 = 101.317 rad/s
     # -> engine 189.22 rad/s = 1806.9 rpm (below the thesis's 2000 rpm, Section 4.5).
     # Torque: 623.65 N * 0.329 m / (1.8676 * 0.92) = 119.41 N m, plus accessories
-    # 1500 W / 189.22 rad/s = 7.93 N m -> 127.34 N m.
+    # 950 W / 189.22 rad/s = 5.02 N m -> 124.43 N m.
     ops = engine_operating_points(VIPER_XF, [0.0, 1.0, 2.0], [V120] * 3)
     assert ops["gear"][1] == 8
     assert ops["locked"][1] == 1
     assert ops["N"][1] == pytest.approx(1806.9, abs=0.5)
-    assert ops["torque"][1] == pytest.approx(127.34, abs=0.05)
+    assert ops["torque"][1] == pytest.approx(124.43, abs=0.05)
 
 
 def test_standing_in_drive_is_the_thesis_loaded_idle():

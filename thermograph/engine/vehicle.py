@@ -394,7 +394,7 @@ VIPER_XF = Vehicle(
     driveline_efficiency=0.92,
     idle_rpm=750.0,
     idle_torque=30.0,
-    accessory_power=1500.0,
+    accessory_power=950.0,
     converter_k_stall=130.0,
     converter_torque_ratio_stall=1.8,
     converter_coupling_ratio=0.85,
@@ -432,11 +432,14 @@ VIPER_XF = Vehicle(
         "idle_rpm": "750 rpm, a typical warm idle in drive for this engine; not stated in the "
                     "thesis. Cold fast idle is not modelled.",
         "idle_torque": "30 N m loaded idle (thesis Section 6.4.1, gearbox + FEAD).",
-        "accessory_power": "1.5 kW while driving: alternator about 0.35 kW electrical at about 50 % "
-                           "efficiency (thesis Section 6.4.1, ref. [108]) plus hydraulic steering "
-                           "and gearbox pump; the rest of the 30 N m idle load (about 11 N m) is "
-                           "taken as converter drag with the car held on the brakes, which the "
-                           "lock-up removes when driving. Estimate.",
+        "accessory_power": "0.95 kW while driving: CALIBRATED (the one calibration of the shipped engine, "
+                           "engines/README.md). Estimate first: alternator about 0.35 kW electrical at about 50 % efficiency"
+                           " (thesis Section 6.4.1, ref. [108]) = 0.7 kW, plus hydraulic steering and the gearbox pump, "
+                           "0.5-1.5 kW in all. Set within that range so that the aNEDC's brake plus pumping work is the "
+                           "thesis's: Eq. 6.12 with 96 kJ = 1 % of (W_f + W_b + W_p) and 96 kJ = 7 % of W_f gives W_b + W_p "
+                           "= 9.60 - 1.37 = 8.23 MJ (thermograph, VIPER, cold start at 25 degC: 8.25 MJ; with 1.5 kW it was "
+                           "8.63 MJ). The rest of the 30 N m idle load (about 18 N m) is taken as converter drag with the "
+                           "car held on the brakes, which the lock-up removes when driving.",
         "converter": "Generic converter: K = 130 rpm/sqrt(N m) (stall about 2250 rpm at 300 N m), "
                      "stall torque ratio 1.8, coupling point 0.85; lock-up from 2nd gear above "
                      "1000 rpm turbine speed (8HP locks up early). Estimates.",
