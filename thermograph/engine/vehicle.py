@@ -437,7 +437,7 @@ VIPER_XF = Vehicle(
                            " (thesis Section 6.4.1, ref. [108]) = 0.7 kW, plus hydraulic steering and the gearbox pump, "
                            "0.5-1.5 kW in all. Set within that range so that the aNEDC's brake plus pumping work is the "
                            "thesis's: Eq. 6.12 with 96 kJ = 1 % of (W_f + W_b + W_p) and 96 kJ = 7 % of W_f gives W_b + W_p "
-                           "= 9.60 - 1.37 = 8.23 MJ (thermograph, VIPER, cold start at 25 degC: 8.25 MJ; with 1.5 kW it was "
+                           "= 9.60 - 1.37 = 8.23 MJ (thermograph, VIPER, cold start at 25 degC: 8.23 MJ; with 1.5 kW it was "
                            "8.63 MJ). The rest of the 30 N m idle load (about 18 N m) is taken as converter drag with the "
                            "car held on the brakes, which the lock-up removes when driving.",
         "converter": "Generic converter: K = 130 rpm/sqrt(N m) (stall about 2250 rpm at 300 N m), "
