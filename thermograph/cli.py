@@ -8,6 +8,7 @@ one-paragraph message with exit code 2 (``--debug`` shows the traceback).
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from pathlib import Path
 
@@ -15,6 +16,10 @@ from thermograph.errors import ThermographError
 
 KELVIN = 273.15
 DEFAULT_AMBIENT_DEGC = 25.0
+#: Defining cells of the items of the workbook loaded last ("node s1" -> "Nodes!A7"), so that an error found
+#: later (compiling, e.g. an algebraic loop at "node s1") still names the cell.
+_CELLS: dict[str, str] = {}
+_ITEM_LOCATION = re.compile(r"^(node|link|flow|source|friction|parameter|signal|event|switch|input) \w+$")
 
 
 def load_graph(source: str):
@@ -37,7 +42,9 @@ def load_graph(source: str):
         except ImportError:
             raise ThermographError("reading engine workbooks is not available in this version yet; "
                                    "use the shipped example 'demo'", location=str(path)) from None
-        return read_workbook(path)
+        graph = read_workbook(path)
+        _CELLS.update(graph.metadata.get("cells", {}))
+        return graph
     raise ThermographError("expected an engine workbook (.xlsx) or the name of a shipped engine (viper, cvh, demo)",
                            location=source)
 
@@ -145,6 +152,16 @@ def cmd_new(args) -> int:
     return 0
 
 
+def cmd_study(args) -> int:
+    from thermograph.studies.registry import run_study
+    graph = load_graph(args.workbook)
+    say = None if args.quiet else (lambda text: print(f"thermograph: study run: {text}", file=sys.stderr))
+    results = run_study(args.name, graph, Path(args.out), progress=say)
+    for r in results if isinstance(results, list) else [results]:
+        print(f"{r.name}: {r.verdict}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="thermograph", description="Engine thermal and friction models from a graph.")
     p.add_argument("--debug", action="store_true", help="show tracebacks of errors")
@@ -160,6 +177,13 @@ def build_parser() -> argparse.ArgumentParser:
     n.add_argument("path", help="workbook to create (.xlsx)")
     n.add_argument("--force", action="store_true", help="overwrite an existing file")
     n.set_defaults(func=cmd_new)
+    st = sub.add_parser("study", help="run one of the thesis's studies (or all) and write tables, plots and a page")
+    st.add_argument("name", help="hot-vs-cold, friction-fuel, oil-heating, cooler-effectiveness, local-temperature, "
+                    "ancillary-pumps, stop-start, oil-heat-sources, bulk-vs-local or all")
+    st.add_argument("workbook", help="engine workbook (.xlsx) or 'viper', 'demo'")
+    st.add_argument("--out", default="out", help="output folder (default ./out; 'all' writes one folder per study)")
+    st.add_argument("--quiet", action="store_true", help="print nothing but the verdicts and errors")
+    st.set_defaults(func=cmd_study)
     e = sub.add_parser("equations", help="print node energy balances exactly as compiled")
     e.add_argument("workbook", help="engine workbook (.xlsx) or 'demo'")
     e.add_argument("--node", help="one node (default: all)")
@@ -183,7 +207,16 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _with_cell(exc: ThermographError) -> str:
+    """The error's text, its location prefixed with the workbook cell of the item it names (if known)."""
+    loc = exc.location or ""
+    if _ITEM_LOCATION.match(loc) and loc in _CELLS:
+        return f"{_CELLS[loc]} ({loc}): {exc.message}"
+    return str(exc)
+
+
 def main(argv=None) -> int:
+    _CELLS.clear()
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
@@ -191,7 +224,7 @@ def main(argv=None) -> int:
     except ThermographError as exc:
         if args.debug:
             raise
-        print(f"thermograph: error: {exc}", file=sys.stderr)
+        print(f"thermograph: error: {_with_cell(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("thermograph: interrupted", file=sys.stderr)

@@ -13,6 +13,7 @@ import os
 import re
 import tempfile
 import zipfile
+import zlib
 from pathlib import Path
 
 import sympy as sp
@@ -75,6 +76,18 @@ def _check_zip(path: Path):
         if i.file_size > 2**20 and i.file_size > MAX_RATIO * max(i.compress_size, 1):
             raise WorkbookError(f"member {i.filename} compresses {i.file_size // max(i.compress_size, 1)}:1, "
                                 f"more than {MAX_RATIO}:1 (a zip bomb?)", str(path))
+    # The directory may lie about sizes, and zipfile's read() of a whole member inflates all of its data
+    # whatever the directory says. Inflating each member here in bounded chunks stops at the declared size
+    # (zipfile then checks the CRC), so nothing is ever inflated beyond the limits checked above.
+    try:
+        with zipfile.ZipFile(path) as z:
+            for i in infos:
+                with z.open(i) as fh:
+                    while fh.read(2**20):
+                        pass
+    except (zipfile.BadZipFile, OSError, EOFError, ValueError, NotImplementedError, zlib.error) as exc:
+        raise WorkbookError(f"not a readable .xlsx workbook: a member is damaged or is larger than the zip "
+                            f"directory says ({type(exc).__name__}: {exc})", str(path)) from None
 
 
 def _empty(v) -> bool:
