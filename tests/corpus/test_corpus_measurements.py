@@ -1,0 +1,115 @@
+"""Bad measurement files: every error names the file and the line and/or column, through the reader and the CLI.
+
+The reader (thermograph/validate/measurements.py) belongs to the validate layer; cases it fails are
+strict xfails with the reason, for its owner.
+"""
+
+import re
+import zipfile
+
+import pytest
+
+from corpus_builders import assert_user_error, run_cli
+from thermograph.errors import MeasurementError
+from thermograph.validate.measurements import read_measurements
+
+KNOWN = {"T:coolant", "T:sump", "N", "torque", "T_amb", "fuel", "FMEP:total"}
+
+
+def _text(tmp_path, name, text):
+    p = tmp_path / name
+    p.write_text(text, encoding="utf-8")
+    return p
+
+
+def _bytes(tmp_path, name, data):
+    p = tmp_path / name
+    p.write_bytes(data)
+    return p
+
+
+CASES = [
+    # (id, file name, content (str: UTF-8 text, bytes: as is), regex after the file name)
+    ("non-monotonic times", "m.csv", "time_s,T:coolant\n0,20\n2,21\n1,22\n",
+     r" line 4: time 1 s is less than the previous row's 2 s: times must increase strictly"),
+    ("duplicate times", "m.csv", "time_s,T:coolant\n0,20\n1,21\n1,22\n",
+     r" line 4: time 1 s repeats the previous row's 1 s"),
+    ("NaN-only column", "m.csv", "time_s,T:coolant,T:sump\n0,20,NaN\n1,21,\n2,22,nan\n",
+     r", column C: column 'T:sump' has no values"),
+    ("unknown signal name", "m.csv", "time_s,T:coolnt\n0,1\n1,2\n",
+     r" line 1, column B \(T:coolnt\): unknown signal 'T:coolnt'; did you mean T:coolant\?"),
+    ("semicolon delimiter", "m.csv", "time_s;T:coolant\n0;20,5\n1;21,5\n",
+     r" line 1: the header is a single column: the file looks semicolon- or tab-separated"),
+    ("tab delimiter", "m.csv", "time_s\tT:coolant\n0\t20\n1\t21\n", r" line 1: the header is a single column"),
+    ("UTF-16 encoding", "m.csv", "time_s,T:coolant\n0,20\n1,21\n".encode("utf-16"),
+     r": the file is not UTF-8 text; save it as CSV \(UTF-8\)"),
+    ("Latin-1 encoding", "m.csv", "time_s,T:coolant [°C]\n0,20\n1,21\n".encode("latin-1"),
+     r": the file is not UTF-8 text"),
+    ("empty file", "m.csv", "", r": no header row: the first non-comment line must name the columns"),
+    ("only comments", "m.csv", "# cycle: anedc\n# start: cold\n", r": no header row"),
+    ("header without data", "m.csv", "time_s,T:coolant\n", r": needs at least 2 data rows, found 0"),
+    ("no time column", "m.csv", "T:coolant,T:sump\n20,21\n21,22\n", r" line 1: no time column: name one of time_s"),
+    ("one signal twice", "m.csv", "time_s,T:coolant,coolant_temp\n0,1,2\n1,2,3\n",
+     r" line 1, column C \(coolant_temp\): 'coolant_temp' and 'T:coolant' are both the signal T:coolant"),
+    ("empty time cell", "m.csv", "time_s,T:coolant\n0,1\n,2\n", r" line 3, column A \(time_s\): empty time cell"),
+    ("infinite value", "m.csv", "time_s,T:coolant\n0,inf\n1,2\n", r" line 2, column B \(T:coolant\): 'inf' is "
+                                                                  r"infinite"),
+    ("unknown unit", "m.csv", "time_s,T:coolant [furlong]\n0,1\n1,2\n",
+     r" line 1, column B \(T:coolant \[furlong\]\): unknown unit 'furlong' for T:coolant"),
+    ("ragged row", "m.csv", "time_s,T:coolant\n0,20\n1,21,5\n", r" line 3: row has 3 fields"),
+    ("non-numeric cell", "m.csv", "time_s,T:coolant\n0,20\n1,2o.5\n",
+     r" line 3, column B \(T:coolant\): '2o.5' is not a number"),
+    ("binary junk", "m.csv", bytes(range(256)) * 4, r": the file is not UTF-8 text"),
+    ("corrupt xlsx", "m.xlsx", b"PK\x03\x04 not really a zip" * 8, r": cannot read the workbook"),
+    ("empty xlsx", "m.xlsx", b"", r": cannot read the workbook"),
+]
+
+
+def _write(tmp_path, name, content):
+    return _text(tmp_path, name, content) if isinstance(content, str) else _bytes(tmp_path, name, content)
+
+
+@pytest.mark.parametrize("name, content, pattern", [c[1:] for c in CASES], ids=[c[0] for c in CASES])
+def test_bad_measurement_file(tmp_path, name, content, pattern):
+    path = _write(tmp_path, name, content)
+    with pytest.raises(MeasurementError) as info:
+        read_measurements(path, KNOWN)
+    assert re.match(re.escape(str(path)) + pattern, str(info.value)), str(info.value)
+
+
+def test_missing_measurement_file(tmp_path):
+    with pytest.raises(MeasurementError, match=r"nothere.csv: no such measurement file"):
+        read_measurements(tmp_path / "nothere.csv", KNOWN)
+
+
+@pytest.mark.parametrize("case", ["non-monotonic times", "semicolon delimiter", "UTF-16 encoding", "empty file"])
+def test_bad_measurement_file_through_the_cli(tmp_path, capsys, case):
+    _, name, content, pattern = next(c for c in CASES if c[0] == case)
+    path = _write(tmp_path, name, content)
+    code, err = run_cli(["compare", "demo", "--measurements", str(path), "--out", str(tmp_path / "out"), "--quiet"],
+                        capsys)
+    assert_user_error(code, err, "^" + re.escape(str(path)) + pattern)
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())  # nothing written
+
+
+@pytest.mark.xfail(strict=True, reason="validate/measurements.py opens a measurement .xlsx with openpyxl without "
+                                       "checking its zip directory first: a small file that inflates hugely is "
+                                       "inflated (the engine reader refuses it, sheets.workbook._check_zip)")
+def test_measurement_xlsx_zip_bomb_is_refused_before_inflating(tmp_path, monkeypatch):
+    # [Content_Types].xml of 32 MiB of zeros (about 32 KiB deflated, 1000:1): openpyxl reads it whole
+    path = tmp_path / "bomb.xlsx"
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
+        with z.open("[Content_Types].xml", "w") as fh:
+            block = bytes(2**24)
+            for _ in range(2):
+                fh.write(block)
+    opened = []
+    real_open = zipfile.ZipFile.open
+
+    def spy(self, name, *args, **kwargs):
+        opened.append(getattr(name, "filename", name))
+        return real_open(self, name, *args, **kwargs)
+    monkeypatch.setattr(zipfile.ZipFile, "open", spy)
+    with pytest.raises(MeasurementError, match=r"bomb.xlsx: .*zip bomb"):
+        read_measurements(path, KNOWN)
+    assert opened == []  # refused from the zip directory alone
