@@ -26,24 +26,26 @@ sys.path.insert(0, os.path.join(HERE, "..", "tests", "validate"))
 
 from thermograph.engine.demo import demo_engine  # noqa: E402
 from thermograph.validate.diagnose import diagnose  # noqa: E402
-from thermograph.validate.effects import effect  # noqa: E402
+from thermograph.validate import effects as effects_module  # noqa: E402
+from thermograph.validate.effects import EffectParameter  # noqa: E402
 from thermograph.validate.synthetic import Case, effect_size, synthesize, truth_run  # noqa: E402
 from validate_cases import FRICTION, LIBRARY_CASES, TEMPERATURES  # noqa: E402
 
 
+#: every effect parameter by name (an effect may use another parameter on another engine: the turbo's
+#: conductance where the engine has an exhaust temperature, its share of gas-side heat where it has not)
+PARAMETERS = {v.name: v for v in vars(effects_module).values() if isinstance(v, EffectParameter)}
+
+
 def scaled(key, ref_values, fraction):
     """Parameter values at ``fraction`` of the reference deviation from null (shape parameters kept)."""
-    eff = effect(key)
     out = {}
-    for p in eff.parameters:
-        if p.name not in ref_values:
-            continue
-        v = ref_values[p.name]
+    for name, v in ref_values.items():
+        p = PARAMETERS[name]
         if p.is_shape:
-            out[p.name] = v
+            out[name] = v
         else:
-            out[p.name] = float(np.clip(p.null + fraction * (v - p.null), p.lower, p.upper))
-    # the demo engine's turbo effect uses the gas-heat share parameter
+            out[name] = float(np.clip(p.null + fraction * (v - p.null), p.lower, p.upper))
     return out
 
 
@@ -66,10 +68,17 @@ def main(argv=None) -> int:
         ref_truth, _ = truth_run(g, Case(key, ref, args.cycle))
         s_ref = effect_size(ref_truth, base, signals)
         for target in sizes:
+            # the size is not linear in the parameter: two secant steps on the fraction of the reference deviation
+            f0, s0 = 0.0, 0.0
             frac = target / s_ref
-            vals = scaled(key, ref, frac)
-            tr = truth_run(g, Case(key, vals, args.cycle))
-            actual = effect_size(tr[0], base, signals)
+            for _ in range(3):
+                vals = scaled(key, ref, frac)
+                tr = truth_run(g, Case(key, vals, args.cycle))
+                actual = effect_size(tr[0], base, signals)
+                if abs(actual - target) <= 0.1 * target or actual == s0:
+                    break
+                f0, s0, frac = frac, actual, frac + (target - actual) * (frac - f0) / (actual - s0)
+                frac = max(frac, 1e-3)
             top1 = top3 = 0
             for seed in range(args.seeds):
                 m = synthesize(g, Case(key, vals, args.cycle, signals, seed), tr)
@@ -91,7 +100,9 @@ def main(argv=None) -> int:
         cells = []
         for s in sizes:
             r = next(x for x in rows if x[0] == key and x[1] == s)
-            cells.append(f"{100 * r[3]:.0f} / {100 * r[4]:.0f}")
+            # a cell whose size the parameter bounds do not reach shows the size reached
+            at = "" if abs(r[2] - s) <= 0.25 * s else f" (at {r[2]:.1f}x)"
+            cells.append(f"{100 * r[3]:.0f} / {100 * r[4]:.0f}{at}")
         print(f"| {key} | " + " | ".join(cells) + " |")
     tot1 = {s: np.mean([r[3] for r in rows if r[1] == s]) for s in sizes}
     tot3 = {s: np.mean([r[4] for r in rows if r[1] == s]) for s in sizes}

@@ -8,8 +8,6 @@ and the slow part alone with ``-m slow``. Without a ``-m`` that names ``slow``,
 slow tests are deselected here (not skipped), so CI never pays for them.
 """
 
-import pytest
-
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "slow: the full diagnosis set (minutes); run with -m 'slow or not slow'")

@@ -73,6 +73,18 @@ def test_added_fmep_shows_in_the_total(setup):
     assert np.allclose(out["FMEP:total"][0] - batch.base["FMEP:total"], 5.0, atol=1e-6)
 
 
+def test_extra_variants_of_the_first_run_equal_later_runs(setup):
+    # the variants integrated with the base run (for the defect correction) are corrected the same way as a
+    # later run, the added FMEP included: the two must agree to round-off
+    sup, model, sched, grid, batch = setup
+    extra = [Variant({"k_mist": 3.0}), Variant(fmep=np.full(grid.size, 5.0))]
+    b2 = Batch(model, sched, grid, "cold", OUT, reference=batch.reference, extra=extra)
+    later = b2.run(extra)
+    for o in OUT:
+        assert np.allclose(b2.extra_outputs[o], later[o], atol=1e-9), o
+    assert np.allclose(b2.extra_outputs["FMEP:total"][1] - b2.base["FMEP:total"], 5.0, atol=1e-6)
+
+
 def test_grid_must_be_uniform(setup):
     _, model, sched, _, _ = setup
     with pytest.raises(SimulationError, match="uniform"):

@@ -108,9 +108,13 @@ class Batch:
         Inputs of the hot-start conditioning point ({input: value}).
     reference
         An adaptive run of ``model`` on exactly ``grid`` (re-used instead of running one).
+    extra
+        Variants integrated together with the base run that the defect correction
+        needs (their corrected outputs are in ``extra_outputs``): a batch for free.
     """
 
-    def __init__(self, model, schedule: Schedule, grid, start="cold", outputs=(), hot_inputs=None, reference=None):
+    def __init__(self, model, schedule: Schedule, grid, start="cold", outputs=(), hot_inputs=None, reference=None,
+                 extra=()):
         self.model = model
         self.schedule = schedule
         self.t = np.asarray(grid, dtype=float)
@@ -138,9 +142,15 @@ class Batch:
         missing = [o for o in self.outputs if o not in ref]
         if missing:
             raise SimulationError(f"the model has no output {', '.join(missing)}")
-        base = self._integrate([Variant()])
-        self.defect = {o: ref[o] - base[o][0] for o in self.outputs}
+        extra = list(extra)
+        first = self._integrate([Variant()] + extra[: BLOCK - 1])
+        self.defect = {o: ref[o] - first[o][0] for o in self.outputs}
         self.base = {o: np.asarray(ref[o], dtype=float) for o in self.outputs}
+        self.extra_outputs = {o: first[o][1:] + self.defect[o] for o in self.outputs}
+        self._add_fmep(self.extra_outputs, extra[: BLOCK - 1])
+        if len(extra) >= BLOCK:
+            more = self.run(extra[BLOCK - 1:])
+            self.extra_outputs = {o: np.vstack([self.extra_outputs[o], more[o]]) for o in self.outputs}
 
     # ------------------------------------------------------------------ parameters
     def _p(self, values: dict) -> np.ndarray:
@@ -167,11 +177,16 @@ class Batch:
             res = self._integrate(block)
             for o in self.outputs:
                 out[o][b0:b0 + len(block)] = res[o] + self.defect[o]
-                if o in ("FMEP:total", "FMEP:rubbing"):
-                    for j, v in enumerate(block):
-                        if v.fmep is not None:
-                            out[o][b0 + j] += v.fmep
+        self._add_fmep(out, variants)
         return out
+
+    def _add_fmep(self, out: dict, variants: list[Variant]) -> None:
+        """Add each variant's extra FMEP [kPa] to the FMEP outputs (rows of ``out`` in the order of ``variants``)."""
+        for o in ("FMEP:total", "FMEP:rubbing"):
+            if o in out:
+                for j, v in enumerate(variants):
+                    if v.fmep is not None:
+                        out[o][j] += v.fmep
 
     def _initial(self, P, variants):
         m, n, B = self.model, self.n, len(variants)

@@ -58,7 +58,9 @@ def _patched_path(source: str, out: Path, n: int) -> Path:
 def run_diagnose(graph, source: str, measurements, out, apply=None, cycle=None, start=None, quiet=False) -> int:
     """``thermograph diagnose``: compare, localise, discover; with ``apply`` add candidate N and re-run."""
     from thermograph.validate.diagnose import apply_candidate, diagnose
-    model = compile_graph(graph)
+    from thermograph.validate.effects import combined
+    # the engine with every candidate effect at null: the diagnosis compiles the same graph (a cache hit then)
+    model = compile_graph(combined(graph)[0])
     meas = read_measurements(measurements, known_signals(model))
     _say(quiet, f"diagnosing {graph.name} against {meas.source} ({', '.join(meas.signals)}) ...")
     d = diagnose(graph, meas, cycle=cycle, start=start)

@@ -13,7 +13,6 @@ measurements only.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -24,9 +23,10 @@ from thermograph.validate import localise, ranking
 from thermograph.validate.batch import Batch
 from thermograph.validate.compare import Comparison, compare, metrics_document, setup_for
 from thermograph.validate.discovery import (GenericFriction, GenericHeat, friction_drivers, friction_heat_shares,
-                                            heat_drivers, stepwise)
+                                            friction_power_series, heat_drivers, stepwise)
 from thermograph.validate.effects import combined
-from thermograph.validate.fitting import Evaluator, LibraryCandidate, fit_all, linear_fit, screen
+from thermograph.validate.fitting import (Evaluator, LibraryCandidate, fit_all, linear_fit, screen, screen_collect,
+                                          screen_items)
 from thermograph.validate.measurements import Measurements
 from thermograph.validate.roles import resolve_roles
 from thermograph.validate.sensors import sensor_candidates
@@ -70,10 +70,6 @@ class Diagnosis:
         return self.fits[self.order[n - 1]]
 
 
-def _signature(fit, r0):
-    return r0 - fit.residual
-
-
 def _after_metrics(cmp: Comparison, fit) -> dict:
     """Errors of a fitted candidate at the measurement samples (its batched outputs interpolated)."""
     from thermograph.validate import metrics
@@ -88,7 +84,7 @@ def _after_metrics(cmp: Comparison, fit) -> dict:
     return out
 
 
-def _discover(model, batch, ev, data, screened_singles, singles, has_fmep):
+def _discover(model, power_of_fmep, ev, data, screened_singles, singles, has_fmep):
     """Sparse regression per node (and for friction) on the single-driver screening columns."""
     r = resolve_roles(model.graph)
     node_scores = []
@@ -127,7 +123,7 @@ def _discover(model, batch, ev, data, screened_singles, singles, has_fmep):
             fric = {"ic_gain": float(ic), "drivers": [cands[j].drivers[0].label for j in chosen],
                     "theta": [float(x) for x in theta], "heat_to": dest}
             if ic > 0:
-                out.append((GenericFriction([cands[j].drivers[0] for j in chosen], cands[0].shares, batch),
+                out.append((GenericFriction([cands[j].drivers[0] for j in chosen], cands[0].shares, power_of_fmep),
                             [cands[j] for j in chosen]))
     return out, node_scores, fric
 
@@ -161,41 +157,51 @@ def diagnose(graph, meas: Measurements, cycle=None, start=None, effects=None, ge
     cmp = compare(model, meas, setup=setup)
     data = cmp.data()
     tm["compare_s"] = time.perf_counter() - t0 - tm["compile_s"]
+    nulls = {p.name: p.null for _, params in used for p in params}
+    run = cmp.result
+    power_of_fmep = friction_power_series(model, run)
+    lib = [LibraryCandidate(e, graph, params) for e, params in used]
+    cands_sensor = sensor_candidates(data.signals, setup.h) if sensors else []
+    effect_params = {p.name for _, params in used for p in params}
+    cals = localise.calibration_candidates(model, exclude=effect_params) if calibration else []
+    singles = {"heat": {}, "friction": {}}
+    if generic and any(s.startswith("FMEP:") for s in data.signals):
+        r = resolve_roles(graph)
+        for label, shares in (("as the model's friction", friction_heat_shares(model)),
+                              ("into the sump oil", {r.sump: 1.0} if r.sump else None)):
+            if shares:
+                singles["friction"][label] = [GenericFriction([d], shares, power_of_fmep)
+                                              for d in friction_drivers(model, run, nulls)]
+    probes = {}
+    shortlist = generic and len(model.states) > NODE_SHORTLIST
+    if shortlist:  # a constant heat at every state node: the full generic driver sets go where it explains most
+        probes = {nd: GenericHeat(nd, [d for d in heat_drivers(model, run, nd, nulls) if d.label == "constant"], "")
+                  for nd in model.states}
+    elif generic:
+        for node in model.states:
+            singles["heat"][node] = [GenericHeat(node, [d], "") for d in heat_drivers(model, run, node, nulls)]
+    # the first batch run integrates the base (for the defect correction) and every screening column that does
+    # not depend on a screening result
+    first = (lib + list(probes.values()) + [c for v in singles["heat"].values() for c in v]
+             + [c for v in singles["friction"].values() for c in v] + cals)
+    items, index = screen_items(first)
     batch = Batch(model, setup.schedule, setup.grid, setup.start, data.signals, setup.hot_inputs,
-                  reference=cmp.result)
+                  reference=run, extra=[c.variant(th) for c, th in items])
     ev = Evaluator(batch, data)
+    R = np.stack([data.residual({s: batch.extra_outputs[s][j] for s in data.signals}) for j in range(len(items))]) \
+        if items else np.zeros((0, ev.r0.size))
+    screened = screen_collect(first, items, index, R, ev.r0)
     tm["batch_setup_s"] = time.perf_counter() - t0 - sum(tm.values())
     chi0 = float(ev.r0 @ ev.r0)
     n = int(data.mask().sum())
-
-    lib = [LibraryCandidate(e, graph, params) for e, params in used]
-    cands_sensor = sensor_candidates(data.signals, setup.h) if sensors else []
-    singles = {"heat": {}, "friction": {}}
-    nulls = {p.name: p.null for _, params in used for p in params}
-    if generic:
-        nodes = list(model.states)
-        if len(nodes) > NODE_SHORTLIST:  # a constant heat at every node first; full driver sets where it matters
-            probes = {nd: GenericHeat(nd, [d for d in heat_drivers(model, batch, nd, nulls) if d.label == "constant"], "")
-                      for nd in nodes}
-            sc = screen(list(probes.values()), ev)
-            nodes = sorted(nodes, key=lambda nd: sc[probes[nd].key][1])[:NODE_SHORTLIST]
+    if shortlist:
+        nodes = sorted(model.states, key=lambda nd: screened[probes[nd].key][1])[:NODE_SHORTLIST]
         for node in nodes:
-            singles["heat"][node] = [GenericHeat(node, [d], "") for d in heat_drivers(model, batch, node, nulls)]
-        if any(s.startswith("FMEP:") for s in data.signals):
-            r = resolve_roles(graph)
-            for label, shares in (("as the model's friction", friction_heat_shares(model)),
-                                  ("into the sump oil", {r.sump: 1.0} if r.sump else None)):
-                if shares:
-                    singles["friction"][label] = [GenericFriction([d], shares, batch)
-                                                  for d in friction_drivers(model, batch, nulls)]
-    effect_params = {p.name for _, params in used for p in params}
-    cals = localise.calibration_candidates(model, exclude=effect_params) if calibration else []
-    screen_list = (lib + [c for v in singles["heat"].values() for c in v]
-                   + [c for v in singles["friction"].values() for c in v] + cals)
-    screened = screen(screen_list, ev)
+            singles["heat"][node] = [GenericHeat(node, [d], "") for d in heat_drivers(model, run, node, nulls)]
+        screened.update(screen([c for v in singles["heat"].values() for c in v], ev))
     tm["screen_s"] = time.perf_counter() - t0 - sum(tm.values())
 
-    gen, node_scores, fric = _discover(model, batch, ev, data, screened, singles,
+    gen, node_scores, fric = _discover(model, power_of_fmep, ev, data, screened, singles,
                                        any(s.startswith("FMEP:") for s in data.signals)) if generic else ([], [], None)
     for gc, cols in gen:  # their linear screening from the single-driver columns
         G = np.stack([screened[c.key][2][:, 0] for c in cols], axis=1)

@@ -87,14 +87,16 @@ def _base_expr(drivers: list[Driver], nulls: dict | None) -> list[Driver]:
     return drivers
 
 
-def heat_drivers(model, batch, node: str, nulls: dict | None = None) -> list[Driver]:
+def heat_drivers(model, run, node: str, nulls: dict | None = None) -> list[Driver]:
     """Drivers of unmodelled heat into state node ``node`` (see the module docstring).
 
-    ``nulls``: null values of the effect parameters in ``model`` (removed from the expressions).
+    ``run`` is the base run on the analysis grid (a Result: ``observables``, ``U``,
+    ``time``); ``nulls``: null values of the effect parameters in ``model``
+    (removed from the expressions).
     """
     g = model.graph
     r = resolve_roles(g)
-    ref = batch.reference.observables
+    ref = run.observables
     states = list(model.states)
     n = len(states)
     i = states.index(node)
@@ -130,7 +132,7 @@ def heat_drivers(model, batch, node: str, nulls: dict | None = None) -> list[Dri
         a[i] = -1.0
         out.append(Driver(f"T_exhaust - T_{node}", "W/K", a, Tex, r.exhaust_temperature - T(node), True,
                           _rms(Tex - Ti)))
-    U = batch.U
+    U = run.U
     N = U[model.inputs.index("N")] if "N" in model.inputs else None
     Nsym, tq = sp.Symbol("N", real=True), sp.Symbol("torque", real=True)
     if N is not None:
@@ -147,17 +149,17 @@ def heat_drivers(model, batch, node: str, nulls: dict | None = None) -> list[Dri
         Pf = sum(np.asarray(ref[f"P:{f}"]) for f in g.frictions)
         expr = sp.Add(*[friction_power(g, fr.fmep) for fr in g.frictions.values()])
         out.append(Driver("friction power", "-", None, Pf, expr, False, _rms(Pf)))
-    one = np.ones(batch.t.size)
+    one = np.ones(np.asarray(run.time).size)
     out.append(Driver("constant", "W", None, one, sp.Integer(1), False, 1.0))
     return _base_expr([d for d in out if d.rms > 0], nulls)
 
 
-def friction_drivers(model, batch, nulls: dict | None = None) -> list[Driver]:
+def friction_drivers(model, run, nulls: dict | None = None) -> list[Driver]:
     """Drivers of an unmodelled friction term [kPa per unit theta] (see the module docstring)."""
     g = model.graph
     r = resolve_roles(g)
-    ref = batch.reference.observables
-    U = batch.U
+    ref = run.observables
+    U = run.U
     if "N" not in model.inputs:
         return []
     N = U[model.inputs.index("N")]
@@ -183,6 +185,17 @@ def friction_drivers(model, batch, nulls: dict | None = None) -> list[Driver]:
         out.append(Driver(f"(mu/mu_ref)^{nexp:g} at {node}", "kPa", None, np.asarray(ratio, float), expr, False,
                           _rms(ratio)))
     return _base_expr(out, nulls)
+
+
+def friction_power_series(model, run):
+    """``fmep -> power``: friction power [W] on the grid of an FMEP series [kPa] (four-stroke, 1e3 V_d N / 120)."""
+    vd = model.graph.displacement
+    V_d = model.parameter(vd) if vd else 0.0
+    N = run.U[model.inputs.index("N")] if "N" in model.inputs else np.zeros(np.asarray(run.time).size)
+
+    def power(fmep):
+        return np.asarray(fmep) * 1e3 * V_d * N / 120.0
+    return power
 
 
 def friction_heat_shares(model) -> dict[str, float]:
@@ -252,10 +265,10 @@ class GenericHeat(Candidate):
 class GenericFriction(Candidate):
     """An unmodelled friction term, a linear combination of PNH-shaped drivers [kPa]."""
 
-    def __init__(self, drivers: list[Driver], shares: dict[str, float], batch):
+    def __init__(self, drivers: list[Driver], shares: dict[str, float], power_of_fmep):
         self.drivers = list(drivers)
         self.shares = dict(shares)
-        self.batch = batch
+        self.power_of_fmep = power_of_fmep
         dest = "+".join(sorted(self.shares))
         self.key = f"generic_friction:{dest}:" + "+".join(d.label for d in drivers)
         self.title = "friction missing"
@@ -273,7 +286,7 @@ class GenericFriction(Candidate):
 
     def variant(self, theta) -> Variant:
         fmep = sum(th * d.c for th, d in zip(theta, self.drivers))
-        P = self.batch.heat_of_fmep(fmep)
+        P = self.power_of_fmep(fmep)
         heat = [(node, None, share * P) for node, share in self.shares.items()]
         return Variant(heat=heat, fmep=np.asarray(fmep, float), label=self.key)
 
@@ -290,18 +303,6 @@ class GenericFriction(Candidate):
         p.add("frictions", Friction("missing_friction", sp.Add(*terms), "auxiliary", heat, None, "",
                                     "friction found missing by thermograph diagnose"))
         return p.sync_friction_signals(graph)
-
-
-@dataclass
-class NodeScore:
-    """Screening of the heat missing at one node: the best sparse driver set and its gain."""
-
-    node: str
-    region: str
-    drivers: list
-    theta: np.ndarray
-    gain: float          # effective chi2 reduction
-    ic_gain: float       # effective BIC gain
 
 
 def stepwise(G: np.ndarray, r0: np.ndarray, lo: np.ndarray, hi: np.ndarray, data, max_terms=MAX_DRIVERS):
@@ -345,5 +346,5 @@ def stepwise(G: np.ndarray, r0: np.ndarray, lo: np.ndarray, hi: np.ndarray, data
     return chosen, theta, ic
 
 
-__all__ = ["Driver", "heat_drivers", "friction_drivers", "friction_heat_shares", "GenericHeat", "GenericFriction",
-           "stepwise", "NodeScore"]
+__all__ = ["Driver", "heat_drivers", "friction_drivers", "friction_heat_shares", "friction_power_series", "GenericHeat", "GenericFriction",
+           "stepwise"]

@@ -20,7 +20,6 @@ report holds that declaration against where the residual actually is.
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -538,10 +537,6 @@ def effect(key: str) -> Effect:
     raise KeyError(f"no effect {key!r}" + (f"; did you mean {', '.join(close)}?" if close else ""))
 
 
-def null_values(graph_params, effects) -> dict[str, float]:
-    return {p.name: p.null for e in effects for p in e.parameters}
-
-
 def resolved_value(graph: EngineGraph, expr) -> float | None:
     """Numeric value of a parameter expression of ``graph`` (None if it depends on states or inputs)."""
     vals = parammod.resolve(graph.parameters)
@@ -553,4 +548,4 @@ def resolved_value(graph: EngineGraph, expr) -> float | None:
 
 
 __all__ = ["Effect", "EffectParameter", "Patch", "LIBRARY", "library", "applicable", "combined", "patched",
-           "effect", "NotApplicable", "math"]
+           "effect", "NotApplicable", "resolved_value"]

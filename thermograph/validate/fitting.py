@@ -28,7 +28,7 @@ from thermograph.validate.batch import Variant
 from thermograph.validate.effects import Effect, EffectParameter, Patch, resolve_roles
 
 #: Levenberg-Marquardt iterations and convergence test (relative change of chi2).
-MAX_ITER = 4
+MAX_ITER = 3
 #: Convergence: chi2 falls by less than this (a change of 0.2 in chi2 is far below any significance).
 CHI2_ATOL = 0.2
 #: Candidates refined beyond the linear screening: the best ones and any within this share of the best.
@@ -37,9 +37,8 @@ REFINE_SHARE = 0.25
 #: Pruning during refinement: a start this much worse than its candidate's best, a candidate below this share
 #: of the leading gain, stop early (they keep their best values so far).
 PRUNE_CHI2 = 10.0
-PRUNE_SHARE = 0.6
+PRUNE_SHARE = 0.8
 Z95 = 1.959964
-DEBUG = False
 
 
 class Candidate:
@@ -204,11 +203,11 @@ def linear_fit(G, r, lo, hi):
     return d, _chi2(res)
 
 
-def screen(cands: list[Candidate], ev: Evaluator) -> dict[str, tuple[np.ndarray, float, np.ndarray]]:
-    """Linear screening: for each candidate (theta_lin, chi2_lin, G at the screening point).
+def screen_items(cands: list[Candidate]):
+    """The columns of the linear screening: (items [(candidate, theta)], index {key: {param: item}}).
 
     The screening point reproduces the base model (amplitudes null), so only the
-    perturbed columns are integrated.
+    perturbed columns are integrated; shape parameters do nothing there and are skipped.
     """
     items, index = [], {}
     for c in cands:
@@ -221,23 +220,33 @@ def screen(cands: list[Candidate], ev: Evaluator) -> dict[str, tuple[np.ndarray,
             th[j] += c.steps()[j] if th0[j] + c.steps()[j] <= c.upper()[j] else -c.steps()[j]
             index[c.key][j] = len(items)
             items.append((c, th))
-    R, _ = ev.residuals(items)
+    return items, index
+
+
+def screen_collect(cands, items, index, R, r0) -> dict[str, tuple[np.ndarray, float, np.ndarray]]:
+    """Linear screening results from the residuals ``R`` of the screening columns (see :func:`screen`)."""
     out = {}
     for c in cands:
-        r_s = ev.r0
         th0 = c.screening_point()
-        G = np.zeros((r_s.size, len(c.params)))
+        G = np.zeros((r0.size, len(c.params)))
         for j, i in index[c.key].items():
             d = items[i][1][j] - th0[j]
-            G[:, j] = (r_s - R[i]) / d
+            G[:, j] = (r0 - R[i]) / d
         active = np.array([np.any(G[:, j]) for j in range(len(c.params))])
         d = np.zeros(len(c.params))
         if active.any():
-            dd, _ = linear_fit(G[:, active], r_s, (c.lower() - th0)[active], (c.upper() - th0)[active])
+            dd, _ = linear_fit(G[:, active], r0, (c.lower() - th0)[active], (c.upper() - th0)[active])
             d[active] = dd
         th = np.clip(th0 + d, c.lower(), c.upper())
-        out[c.key] = (th, _chi2(r_s - G @ (th - th0)), G)
+        out[c.key] = (th, _chi2(r0 - G @ (th - th0)), G)
     return out
+
+
+def screen(cands: list[Candidate], ev: Evaluator) -> dict[str, tuple[np.ndarray, float, np.ndarray]]:
+    """Linear screening: for each candidate (theta_lin, chi2_lin, G at the screening point)."""
+    items, index = screen_items(cands)
+    R, _ = ev.residuals(items)
+    return screen_collect(cands, items, index, R, ev.r0)
 
 
 def refine(cands: list[Candidate], starts: dict[str, list[np.ndarray]], ev: Evaluator,
@@ -264,8 +273,6 @@ def refine(cands: list[Candidate], starts: dict[str, list[np.ndarray]], ev: Eval
                 t2[j] += step if th[j] + step <= c.upper()[j] else -step
                 items.append((c, t2))
         R, outs = ev.residuals(items)
-        if DEBUG:
-            print("refine iteration", it, len(items), "columns", [s["c"].key for s in active])
         for s, o in zip(active, offs):
             c, th = s["c"], s["theta"]
             r = R[o]
@@ -412,5 +419,5 @@ def fit_all(cands: list[Candidate], ev: Evaluator, screened=None) -> dict[str, F
     return fits
 
 
-__all__ = ["Candidate", "LibraryCandidate", "Fit", "Evaluator", "screen", "refine", "fit_all", "linear_fit",
+__all__ = ["Candidate", "LibraryCandidate", "Fit", "Evaluator", "screen", "screen_items", "screen_collect", "refine", "fit_all", "linear_fit",
            "effective_n", "linear_fits"]
