@@ -14,11 +14,12 @@ from __future__ import annotations
 
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
+from sympy.printing.pycode import PythonCodePrinter
 
 from thermograph.compile.equations import SymbolicSystem
 
 #: Bump when the generated code changes shape: it invalidates cached models.
-CODEGEN_VERSION = 5
+CODEGEN_VERSION = 7
 
 NEWTON_MAX_ITER = 50
 NEWTON_TOL = 1e-9        # K
@@ -45,6 +46,18 @@ class _Printer(NumPyPrinter):
         return f"numpy.heaviside({self._print(expr.args[0])}, 0.5)"
 
 
+class _ScalarPrinter(PythonCodePrinter):
+    """Plain-Python printer (``math`` on floats) for the one-state-vector fast path.
+
+    A NumPy ufunc on a NumPy scalar costs about a microsecond; the same call of
+    ``math`` on a Python float costs a tenth of that, and the right-hand side is
+    evaluated thousands of times per cycle on one state vector.
+    """
+
+    def _print_Heaviside(self, expr):
+        return f"_heaviside({self._print(expr.args[0])})"
+
+
 class Names:
     """The map from model symbols to code names, and back."""
 
@@ -63,16 +76,42 @@ class Names:
         self.sub[sp.Symbol("t", real=True)] = sp.Symbol("t")
         self.n_x, self.n_y = len(system.state_symbols), len(system.algebraic)
         self.n_p, self.n_u, self.n_s = len(params), len(inputs), len(switches)
+        self._memo: dict = {}
 
     def __call__(self, expr) -> sp.Expr:
-        return sp.sympify(expr).xreplace(self.sub)
+        # the same balances are renamed for several generated functions: once is enough
+        expr = sp.sympify(expr)
+        out = self._memo.get(expr)
+        if out is None:
+            out = self._memo[expr] = expr.xreplace(self.sub)
+        return out
+
+
+class _Cse:
+    """Common-subexpression results shared by the writers of one model (NumPy and plain-Python code
+    print the same blocks), with one counter so that every block's temporaries have their own names."""
+
+    def __init__(self):
+        self.done: dict[tuple, tuple] = {}
+        self.counter = 0
+
+    def __call__(self, exprs):
+        key = tuple(exprs)
+        hit = self.done.get(key)
+        if hit is None:
+            tag = f"c{self.counter}_"
+            self.counter += 1
+            # no "basic" optimizations: their factor_terms pass took most of the cold compile for little gain
+            hit = self.done[key] = sp.cse(list(exprs), symbols=sp.numbered_symbols(tag))
+        return hit
 
 
 class _Writer:
-    def __init__(self):
+    def __init__(self, scalar: bool = False, cse: _Cse | None = None):
         self.lines: list[str] = []
-        self.printer = _Printer({"fully_qualified_modules": True, "inline": True, "allow_unknown_functions": False})
-        self.counter = 0
+        settings = {"fully_qualified_modules": True, "inline": True, "allow_unknown_functions": False}
+        self.printer = _ScalarPrinter(settings) if scalar else _Printer(settings)
+        self.cse = cse or _Cse()
 
     def emit(self, line: str, indent: int = 1):
         self.lines.append("    " * indent + line)
@@ -84,9 +123,7 @@ class _Writer:
         """Assign ``targets[i] = exprs[i]`` with common subexpressions pulled out."""
         if not exprs:
             return
-        tag = f"c{self.counter}_"
-        self.counter += 1
-        reps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols(tag), optimizations="basic")
+        reps, reduced = self.cse(exprs)
         for sym, e in reps:
             self.emit(f"{sym} = {self.code(e)}", indent)
         for tgt, e in zip(targets, reduced):
@@ -114,50 +151,124 @@ def _stack(w: _Writer, name: str, values: list[str], indent: int = 1):
         w.emit(f"{name}[{i}] = {v}", indent)
 
 
-def _algebraic_body(w: _Writer, system: SymbolicSystem, names: Names):
-    """Solve every stream and film in order; leaves y_0 .. y_{m-1} defined."""
+class _Hoist:
+    """Collects the largest subexpressions that depend on parameters only, as symbols ``k_i``."""
+
+    def __init__(self):
+        self.table: dict[sp.Expr, sp.Symbol] = {}
+        self.order: list[tuple[sp.Symbol, sp.Expr]] = []
+        self._memo: dict[sp.Basic, int] = {}
+
+    def _kind(self, e) -> int:
+        """0: no symbols, 1: parameters only, 2: depends on something else."""
+        r = self._memo.get(e)
+        if r is None:
+            if e.is_Symbol:
+                r = 1 if e.name.startswith("p_") else 2
+            elif e.is_Atom:
+                r = 0
+            else:
+                r = max((self._kind(a) for a in e.args), default=0)
+            self._memo[e] = r
+        return r
+
+    def _collect(self, e, found):
+        if e.is_Atom:
+            return
+        kind = self._kind(e)
+        if kind == 1 and isinstance(e, sp.Expr):
+            sym = self.table.get(e)
+            if sym is None:
+                sym = sp.Symbol(f"k_{len(self.order)}")
+                self.table[e] = sym
+                self.order.append((sym, e))
+            found[e] = sym
+        elif kind:
+            for a in e.args:
+                self._collect(a, found)
+
+    def __call__(self, expr):
+        expr = sp.sympify(expr)
+        found: dict = {}
+        self._collect(expr, found)
+        return expr.xreplace(found) if found else expr
+
+
+def _rhs_plan(system: SymbolicSystem, names: Names, hoist: _Hoist):
+    """Algebraic solve steps and state derivatives of the right-hand side, parameter constants hoisted."""
+    alg = []
     for k, a in enumerate(system.algebraic):
         if a.explicit is not None:
-            w.block([f"y_{k}"], [names(a.explicit)])
+            alg.append((k, hoist(names(a.explicit)), None))
             continue
-        yk = sp.Symbol(f"y_{k}")
         R = names(a.residual)
-        dR = sp.diff(R, yk)
-        w.block([f"y_{k}"], [names(a.guess)])
-        w.emit(f"y_{k} = y_{k} + numpy.zeros(_shape)")
+        dR = sp.diff(R, sp.Symbol(f"y_{k}"))
+        alg.append((k, hoist(names(a.guess)), (hoist(R), hoist(dR))))
+    ders = [hoist(names(q / c)) for q, c in zip(system.net_heat, system.capacities)]
+    ders += [hoist(names(e)) for e in system.quadratures.values()]
+    return alg, ders
+
+
+def _rhs_body(w: _Writer, alg, ders, scalar: bool):
+    """Algebraic nodes in solve order (closed form or Newton), then the derivatives into ``_out``."""
+    for k, first, newton in alg:
+        w.block([f"y_{k}"], [first])
+        if newton is None:
+            continue
+        if not scalar:
+            w.emit(f"y_{k} = y_{k} + numpy.zeros(_shape)")
         w.emit(f"for _it in range({NEWTON_MAX_ITER}):")
-        w.block(["_r", "_dr"], [R, dR], indent=2)
-        w.emit("_step = numpy.clip(_r / _dr, -%r, %r)" % (NEWTON_MAX_STEP, NEWTON_MAX_STEP), 2)
-        w.emit(f"y_{k} = y_{k} - _step", 2)
-        w.emit(f"if numpy.all(numpy.abs(_step) < {NEWTON_TOL!r}):", 2)
+        w.block(["_r", "_dr"], list(newton), indent=2)
+        if scalar:
+            w.emit("_step = min(%r, max(-%r, _r / _dr)) if _r == _r and _dr == _dr else _r / _dr"
+                   % (NEWTON_MAX_STEP, NEWTON_MAX_STEP), 2)
+            w.emit(f"y_{k} = y_{k} - _step", 2)
+            w.emit(f"if abs(_step) < {NEWTON_TOL!r}:", 2)
+        else:
+            w.emit("_step = numpy.clip(_r / _dr, -%r, %r)" % (NEWTON_MAX_STEP, NEWTON_MAX_STEP), 2)
+            w.emit(f"y_{k} = y_{k} - _step", 2)
+            w.emit(f"if numpy.all(numpy.abs(_step) < {NEWTON_TOL!r}):", 2)
         w.emit("break", 3)
         w.emit("else:")
         w.emit(f"raise FilmNotConverged({k}, y_{k})", 2)
+    if not ders:
+        return
+    targets = [f"_d{i}" for i in range(len(ders))]
+    w.block(targets, ders)
+    if scalar:
+        w.emit("_out = [" + ", ".join(targets) + "]")
+    else:
+        _stack(w, "_out", targets)
 
 
-def _derivatives(system: SymbolicSystem, names: Names):
-    """Sparse symbolic Jacobian blocks: (block, row, col, expr) for every non-zero."""
+
+def _derivatives(system: SymbolicSystem, names: Names, analytic: bool = True):
+    """Sparse Jacobian blocks: (block, row, col, expr) for every structural non-zero.
+
+    The structure comes from the free symbols alone (cheap); the symbolic
+    derivatives are taken only when ``analytic`` (expr is None otherwise).
+    """
     xs = [sp.Symbol(f"x_{i}") for i in range(names.n_x)]
     ys = [sp.Symbol(f"y_{k}") for k in range(names.n_y)]
     entries = []
-    f = [names(q / c) for q, c in zip(system.net_heat, system.capacities)]
-    for i, fi in enumerate(f):
-        fs = fi.free_symbols
-        entries += [("Fx", i, j, sp.diff(fi, x)) for j, x in enumerate(xs) if x in fs]
-        entries += [("Fy", i, k, sp.diff(fi, y)) for k, y in enumerate(ys) if y in fs]
+
+    def add(block, row, e):
+        fs = e.free_symbols
+        for j, x in enumerate(xs):
+            if x in fs:
+                entries.append((block + "x", row, j, sp.diff(e, x) if analytic else None))
+        for k, y in enumerate(ys):
+            if y in fs:
+                entries.append((block + "y", row, k, sp.diff(e, y) if analytic else None))
+
+    for i, (q, c) in enumerate(zip(system.net_heat, system.capacities)):
+        add("F", i, names(q / c))
     for k, a in enumerate(system.algebraic):
-        if a.explicit is not None:
-            g = ys[k] - names(a.explicit)
-        else:
-            g = names(a.residual)
-        gs = g.free_symbols
-        entries += [("Gx", k, j, sp.diff(g, x)) for j, x in enumerate(xs) if x in gs]
-        entries += [("Gy", k, l, sp.diff(g, y)) for l, y in enumerate(ys) if y in gs]
-    for q, (name, expr) in enumerate(system.quadratures.items()):
-        e = names(expr)
-        es = e.free_symbols
-        entries += [("Qx", q, j, sp.diff(e, x)) for j, x in enumerate(xs) if x in es]
-        entries += [("Qy", q, k, sp.diff(e, y)) for k, y in enumerate(ys) if y in es]
+        add("G", k, ys[k] - names(a.explicit) if a.explicit is not None else names(a.residual))
+    for q, expr in enumerate(system.quadratures.values()):
+        add("Q", q, names(expr))
+    if not analytic:
+        return entries
     return [(b, i, j, e) for b, i, j, e in entries if e != 0]
 
 
@@ -170,6 +281,7 @@ def generate(system: SymbolicSystem, params: list[str], derived: dict[str, sp.Ex
     names = Names(system, params, inputs, switches)
     w = _Writer()
     w.emit("# generated by thermograph.compile.codegen; do not edit", 0)
+    w.emit("import math", 0)
     w.emit("import numpy", 0)
     w.emit("", 0)
     w.emit("class FilmNotConverged(ArithmeticError):", 0)
@@ -191,33 +303,54 @@ def generate(system: SymbolicSystem, params: list[str], derived: dict[str, sp.Ex
     w.emit("return p")
     w.emit("", 0)
 
-    w.emit("def algebraic(t, x, p, u, s):", 0)
+    # parameter-only subexpressions are computed once per parameter vector (``constants``), not per call
+    hoist = _Hoist()
+    alg, ders = _rhs_plan(system, names, hoist)
+    n_q = len(system.quadratures)
+    w.emit("def constants(p):", 0)
+    w.emit("_shape = numpy.shape(p[0]) if len(p) else ()")
+    w.unpack("p", "p", names.n_p)
+    targets = [str(sym) for sym, _ in hoist.order]
+    w.block(targets, [e for _, e in hoist.order])
+    w.emit("return [" + ", ".join(targets) + "]")
+    w.emit("", 0)
+
+    w.emit("def algebraic(t, x, p, u, s, k):", 0)
     w.emit("_shape = _shape_of(t, x)")
     _header(w, names, with_y=False)
-    _algebraic_body(w, system, names)
+    w.unpack("k", "k", len(hoist.order))
+    _rhs_body(w, alg, [], scalar=False)
     _stack(w, "_y", [f"y_{k}" for k in range(names.n_y)])
     w.emit("return _y")
     w.emit("", 0)
 
-    w.emit("def rhs(t, x, p, u, s):", 0)
+    w.emit("def rhs(t, x, p, u, s, k):", 0)
     w.emit("_shape = _shape_of(t, x)")
     _header(w, names, with_y=False)
-    _algebraic_body(w, system, names)
-    n_q = len(system.quadratures)
-    exprs = [names(q / c) for q, c in zip(system.net_heat, system.capacities)]
-    exprs += [names(e) for e in system.quadratures.values()]
-    targets = [f"_d{i}" for i in range(len(exprs))]
-    w.block(targets, exprs)
-    _stack(w, "_out", targets)
+    w.unpack("k", "k", len(hoist.order))
+    _rhs_body(w, alg, ders, scalar=False)
     w.emit("return _out")
     w.emit("", 0)
 
-    entries = _derivatives(system, names) if analytic_jacobian else []
+    # the same right-hand side on Python floats (one state vector): see _ScalarPrinter
+    ws = _Writer(scalar=True, cse=w.cse)
+    ws.emit("def rhs_scalar(t, x, p, u, s, k):", 0)
+    _header(ws, names, with_y=False)
+    ws.unpack("k", "k", len(hoist.order))
+    _rhs_body(ws, alg, ders, scalar=True)
+    ws.emit("return _out")
+    ws.emit("", 0)
+    w.lines += ws.lines
+    w.emit("def _heaviside(v):", 0)
+    w.emit("return v if v != v else (0.5 if v == 0 else (1.0 if v > 0 else 0.0))")
+    w.emit("", 0)
+
+    entries = _derivatives(system, names, analytic_jacobian)
     w.emit("def jacobian_values(t, x, y, p, u, s):", 0)
     w.emit("_shape = _shape_of(t, x)")
     _header(w, names, with_y=True)
-    targets = [f"_j{i}" for i in range(len(entries))]
-    w.block(targets, [e for *_, e in entries])
+    targets = [f"_j{i}" for i in range(len(entries))] if analytic_jacobian else []
+    w.block(targets, [e for *_, e in entries] if analytic_jacobian else [])
     _stack(w, "_out", targets)
     w.emit("return _out")
     w.emit("", 0)
@@ -255,5 +388,5 @@ def generate(system: SymbolicSystem, params: list[str], derived: dict[str, sp.Ex
 
     pattern = [(b, i, j) for b, i, j, _ in entries]
     meta = {"observables": obs_names, "quadratures": list(system.quadratures), "n_q": n_q,
-            "analytic_jacobian": bool(analytic_jacobian)}
+            "analytic_jacobian": bool(analytic_jacobian), "n_constants": len(hoist.order)}
     return "\n".join(w.lines) + "\n", pattern, meta

@@ -52,10 +52,20 @@ class CompileInfo:
     timings: dict = field(default_factory=dict)
 
 
+_MODULES: dict[str, types.ModuleType] = {}
+
+
 def _module(source: str) -> types.ModuleType:
-    mod = types.ModuleType("thermograph_generated_model")
-    # our own generated code (no user text reaches it, see codegen); executed once per compile
-    exec(compile(source, "<thermograph generated model>", "exec"), mod.__dict__)  # noqa: S102
+    """The generated module of ``source``, executed once per process (it holds no state, so variants share it)."""
+    key = hashlib.sha256(source.encode()).hexdigest()
+    mod = _MODULES.get(key)
+    if mod is None:
+        mod = types.ModuleType("thermograph_generated_model")
+        # our own generated code (no user text reaches it, see codegen)
+        exec(compile(source, "<thermograph generated model>", "exec"), mod.__dict__)  # noqa: S102
+        if len(_MODULES) > 64:  # a long session compiling many structures: keep memory bounded
+            _MODULES.clear()
+        _MODULES[key] = mod
     return mod
 
 
@@ -93,12 +103,35 @@ class CompiledModel:
         self.analytic_jacobian = bool(meta.get("analytic_jacobian", True))
         self._p_base = np.asarray(p_base, dtype=float)
         self.p = self._mod.parameters(self._full_from_base(self._p_base))
+        self._set_constants()
         self.n = len(self.states)
         self.m = len(self.algebraic_names)
         self.q = len(self.quadrature_names)
         self._obs_index = {name: i for i, name in enumerate(self.observable_names)}
 
     # ---------------------------------------------------------------- parameters
+    def _set_constants(self):
+        # parameter-only subexpressions of the right-hand side, and Python-float copies for the scalar path
+        self._k = self._mod.constants(self.p)
+        self._p_list = [float(v) for v in np.ravel(self.p)] if np.ndim(self.p) == 1 else None
+        self._k_list = [float(v) for v in self._k] if self._p_list is not None else None
+
+    def constants(self, p=None):
+        """Parameter-only subexpressions of the right-hand side for parameter vector(s) ``p``."""
+        return self._k if p is None else self._mod.constants(p)
+
+    def parameter_vector(self, **values) -> np.ndarray:
+        """The full parameter vector with some base parameters changed (same as ``with_parameters(...).p``)."""
+        p_base = self._p_base.copy()
+        for name, v in values.items():
+            if name not in self.parameter_names:
+                raise GraphError(f"unknown parameter {name!r}", location=f"parameter {name}")
+            if name not in self.base_parameters:
+                raise GraphError(f"parameter {name} is a formula; edit the graph to change it",
+                                 location=f"parameter {name}")
+            p_base[self.base_parameters.index(name)] = v
+        return self._mod.parameters(self._full_from_base(p_base))
+
     def _full_from_base(self, p_base):
         full = np.zeros((len(self.parameter_names),) + np.shape(p_base)[1:])
         idx = [self.parameter_names.index(b) for b in self.base_parameters]
@@ -135,17 +168,37 @@ class CompiledModel:
     def algebraic(self, t, x, u, s, p=None):
         """Temperatures of the stream and film nodes [K] for states ``x``."""
         try:
-            return self._mod.algebraic(t, x, self.p if p is None else p, u, s)
+            p, k = (self.p, self._k) if p is None else (p, self._mod.constants(p))
+            return self._mod.algebraic(t, x, p, u, s, k)
         except self._mod.FilmNotConverged as exc:
             k = exc.args[0]
             raise SimulationError(f"the balance of film node {self.algebraic_names[k]} has no solution near "
                                   f"the current state (Newton's method did not converge)",
                                   location=f"t = {float(np.ravel(t)[0]):.3f} s") from None
 
-    def rhs(self, t, z, u, s, p=None):
-        """Time derivative of the augmented state ``z = [T, E]``."""
+    def rhs(self, t, z, u, s, p=None, k=None):
+        """Time derivative of the augmented state ``z = [T, E]``.
+
+        ``p`` is a full parameter vector (``(n_p,)`` or ``(n_p, B)`` for a batch);
+        ``k`` its :meth:`constants` when the caller has them already.
+        """
         try:
-            return self._mod.rhs(t, z[: self.n], self.p if p is None else p, u, s)
+            if p is None and np.ndim(z) == 1 and self._p_list is not None:
+                try:
+                    # one state vector: the generated plain-Python version, on floats
+                    out = self._mod.rhs_scalar(float(t), np.asarray(z[: self.n], dtype=float).tolist(),
+                                               self._p_list, np.asarray(u, dtype=float).tolist(),
+                                               np.asarray(s, dtype=float).tolist(), self._k_list)
+                    return np.array(out, dtype=float)
+                except self._mod.FilmNotConverged:
+                    raise
+                except (ArithmeticError, ValueError, TypeError):
+                    pass  # a domain error or overflow: NumPy's version gives the inf/nan the caller checks for
+            if p is None:
+                p, k = self.p, self._k
+            elif k is None:
+                k = self._mod.constants(p)
+            return self._mod.rhs(t, z[: self.n], p, u, s, k)
         except self._mod.FilmNotConverged as exc:
             k = exc.args[0]
             raise SimulationError(f"the balance of film node {self.algebraic_names[k]} has no solution near "
@@ -194,25 +247,52 @@ class CompiledModel:
         return J
 
     def _jacobian_fd(self, t, z, u, s, p, sparse):
-        """Forward differences in one vectorised evaluation of all perturbed states (columns).
+        """Forward differences in one vectorised evaluation of the perturbed states.
 
-        Used when the symbolic Jacobian would be too large to generate; the energy
-        integrals do not feed back, so their columns are zero.
+        Columns that share no row of the structural pattern are perturbed together
+        (a greedy column colouring), so a sparse network needs a few columns, not one per
+        state. The energy integrals do not feed back, so their columns are zero.
         """
         n, q = self.n, self.q
         x = np.asarray(z[:n], dtype=float)
         h = 1e-7 * np.maximum(np.abs(x), 1.0)
-        X = np.repeat(x[:, None], n + 1, axis=1)
-        X[np.arange(n), np.arange(n)] += h
-        U = np.repeat(np.asarray(u, dtype=float)[:, None], n + 1, axis=1)
-        Sw = np.repeat(np.asarray(s, dtype=float)[:, None], n + 1, axis=1)
-        F = self._mod.rhs(t, X, p, U, Sw)
-        J = np.zeros((n + q, n + q))
-        J[:, :n] = (F[:, :n] - F[:, n:n + 1]) / h
+        colour, n_col, rows, cols = self._colouring()
+        X = np.repeat(x[:, None], n_col + 1, axis=1)
+        X[np.arange(n), colour] += h
+        U = np.repeat(np.asarray(u, dtype=float)[:, None], n_col + 1, axis=1)
+        Sw = np.repeat(np.asarray(s, dtype=float)[:, None], n_col + 1, axis=1)
+        P = np.asarray(p, dtype=float)
+        P = np.repeat(P[:, None], n_col + 1, axis=1) if P.ndim == 1 else P
+        F = self._mod.rhs(t, X, P, U, Sw, self._mod.constants(P))
+        vals = (F[rows, colour[cols]] - F[rows, n_col]) / h[cols]
         if sparse:
             from scipy import sparse as sps
-            return sps.csc_matrix(J)
+            return sps.csc_matrix((vals, (rows, cols)), shape=(n + q, n + q))
+        J = np.zeros((n + q, n + q))
+        J[rows, cols] = vals
         return J
+
+    def _colouring(self):
+        """Column colours for :meth:`_jacobian_fd` from :meth:`jacobian_sparsity` (computed once)."""
+        if getattr(self, "_colours", None) is None:
+            P = self.jacobian_sparsity()[:, : self.n]
+            rows, cols = np.nonzero(P)
+            colour = np.full(self.n, -1, dtype=int)
+            col_rows = [np.flatnonzero(P[:, j]) for j in range(self.n)]
+            taken: list[np.ndarray] = []  # rows already covered by each colour
+            for j in range(self.n):
+                for c, cover in enumerate(taken):
+                    if not cover[col_rows[j]].any():
+                        cover[col_rows[j]] = True
+                        colour[j] = c
+                        break
+                else:
+                    cover = np.zeros(P.shape[0], dtype=bool)
+                    cover[col_rows[j]] = True
+                    taken.append(cover)
+                    colour[j] = len(taken) - 1
+            self._colours = (colour, len(taken), rows, cols)
+        return self._colours
 
     def _jacobian_sparse(self, vals):
         from scipy import sparse as sps
@@ -293,7 +373,9 @@ class CompiledModel:
 
 
 #: Above this many operations in the balances the Jacobian is taken by vectorised finite differences.
-ANALYTIC_JACOBIAN_MAX_OPS = 20000
+#: The symbolic Jacobian of VIPER (2600 operations) took half of its cold compile (7 s of 14 s, 2026-12-13)
+#: and saves under 0.1 s per aNEDC over coloured differences, so it is kept for small models only.
+ANALYTIC_JACOBIAN_MAX_OPS = 1000
 
 
 def compile_graph(graph: EngineGraph, use_cache: bool = True, analytic_jacobian: bool | None = None) -> CompiledModel:
