@@ -162,6 +162,16 @@ def cmd_study(args) -> int:
     return 0
 
 
+def cmd_study(args) -> int:
+    from thermograph.studies.registry import run_study
+    graph = load_graph(args.workbook)
+    say = None if args.quiet else (lambda text: print(f"thermograph: study run: {text}", file=sys.stderr))
+    results = run_study(args.name, graph, Path(args.out), progress=say)
+    for r in results if isinstance(results, list) else [results]:
+        print(f"{r.name}: {r.verdict}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="thermograph", description="Engine thermal and friction models from a graph.")
     p.add_argument("--debug", action="store_true", help="show tracebacks of errors")
@@ -177,6 +187,13 @@ def build_parser() -> argparse.ArgumentParser:
     n.add_argument("path", help="workbook to create (.xlsx)")
     n.add_argument("--force", action="store_true", help="overwrite an existing file")
     n.set_defaults(func=cmd_new)
+    st = sub.add_parser("study", help="run one of the thesis's studies (or all) and write tables, plots and a page")
+    st.add_argument("name", help="hot-vs-cold, friction-fuel, oil-heating, cooler-effectiveness, local-temperature, "
+                    "ancillary-pumps, stop-start, oil-heat-sources, bulk-vs-local or all")
+    st.add_argument("workbook", help="engine workbook (.xlsx) or 'viper', 'demo'")
+    st.add_argument("--out", default="out", help="output folder (default ./out; 'all' writes one folder per study)")
+    st.add_argument("--quiet", action="store_true", help="print nothing but the verdicts and errors")
+    st.set_defaults(func=cmd_study)
     st = sub.add_parser("study", help="run one of the thesis's studies (or all) and write tables, plots and a page")
     st.add_argument("name", help="hot-vs-cold, friction-fuel, oil-heating, cooler-effectiveness, local-temperature, "
                     "ancillary-pumps, stop-start, oil-heat-sources, bulk-vs-local or all")

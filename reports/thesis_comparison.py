@@ -1,0 +1,104 @@
+"""Run every study on the shipped VIPER engine and set its figures beside the thesis's (issue 5, item 4).
+
+    python reports/thesis_comparison.py [--workbook engines/viper.xlsx] [--out reports]
+
+Writes ``thesis_comparison.md`` and ``thesis_comparison.json`` (and each study's outputs under
+``<out>/studies/<name>/``): for every study row with a thesis figure or a band, the quantity,
+thermograph's value, the thesis's value, the difference, the band of the issue's "Done means"
+and whether the value is inside it. Nothing is tuned per study: the engine is the workbook as shipped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _band_text(band) -> str:
+    if band is None:
+        return ""
+    lo, hi = band
+    if lo is not None and hi is not None:
+        return f"{lo:.4g} to {hi:.4g}"
+    return f">= {lo:.4g}" if lo is not None else f"<= {hi:.4g}"
+
+
+def _num(v, unit=""):
+    if v is None:
+        return "—"
+    return f"{v:.3g}" if abs(v) < 100 else f"{v:.0f}"
+
+
+def comparison_rows(results) -> list[dict]:
+    """One row per study quantity that has a thesis figure or a band."""
+    from thermograph.studies.thesis import REFERENCE, within
+    out = []
+    for r in results:
+        for x in r.rows:
+            ref = REFERENCE.get((r.name, x["quantity"]))
+            if ref is None:
+                continue
+            thesis, band, where = ref
+            v = x["value"]
+            diff = None if v is None or thesis is None else v - thesis
+            out.append({"study": r.name, "quantity": x["quantity"], "unit": x["unit"], "thermograph": v,
+                        "thesis": thesis, "difference": diff, "band": list(band) if band else None,
+                        "within_band": within(v, band), "thesis_source": where})
+    return out
+
+
+def markdown(rows, meta) -> str:
+    lines = [f"# thermograph against the thesis ({meta['engine']})", "",
+             f"`python reports/thesis_comparison.py` on `{meta['workbook']}`, {meta['seconds']:.0f} s for all "
+             f"studies ({meta['runs']} runs). Bands are those of issue 5's \"Done means\"; a row without a band is "
+             f"reported for comparison only.", "",
+             "| study | quantity | thermograph | thesis | difference | band | within band |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        u = f" {r['unit']}" if r["unit"] else ""
+        ok = {True: "yes", False: "**no**", None: ""}[r["within_band"]]
+        lines.append(f"| {r['study']} | {r['quantity']} | {_num(r['thermograph'])}{u} | "
+                     f"{_num(r['thesis'])}{u if r['thesis'] is not None else ''} | {_num(r['difference'])} | "
+                     f"{_band_text(r['band'])} | {ok} |")
+    lines += ["", "Verdicts:", ""]
+    lines += [f"- `{name}`: {text}" for name, text in meta["verdicts"].items()]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    sys.path.insert(0, str(ROOT))
+    from thermograph.report.files import atomic_write_text, write_json
+    from thermograph.sheets.workbook import read_workbook
+    from thermograph.studies.registry import run_study
+    from thermograph.studies.runner import StudyContext
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--workbook", default=str(ROOT / "engines" / "viper.xlsx"))
+    p.add_argument("--out", default=str(ROOT / "reports"))
+    args = p.parse_args(argv)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    graph = read_workbook(args.workbook)
+    ctx = StudyContext(graph, progress=lambda text: print(f"  {text}", file=sys.stderr))
+    t0 = time.perf_counter()
+    results = run_study("all", graph, out / "studies", ctx=ctx)
+    seconds = time.perf_counter() - t0
+    rows = comparison_rows(results)
+    meta = {"engine": graph.name, "workbook": str(Path(args.workbook).resolve().relative_to(ROOT))
+            if Path(args.workbook).resolve().is_relative_to(ROOT) else str(args.workbook),
+            "seconds": seconds, "runs": ctx.runs, "verdicts": {r.name: r.verdict for r in results},
+            "study_seconds": {r.name: r.seconds for r in results}}
+    write_json(out / "thesis_comparison.json", {**meta, "rows": rows})
+    atomic_write_text(out / "thesis_comparison.md", markdown(rows, meta))
+    missed = [r for r in rows if r["within_band"] is False]
+    print(f"{len(rows)} quantities, {sum(r['within_band'] is True for r in rows)} inside their band, "
+          f"{len(missed)} outside; {seconds:.0f} s; wrote {out / 'thesis_comparison.md'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

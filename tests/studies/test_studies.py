@@ -1,0 +1,157 @@
+"""Every study on the demo engine (fast), the physics they must show, and their files; two on VIPER, short runs."""
+
+import json
+
+import numpy as np
+import pytest
+from markupsafe import escape
+
+from thermograph.cli import main
+from thermograph.engine.demo import demo_engine
+from thermograph.errors import GraphError, ThermographError
+from thermograph.studies import STUDIES, run_study
+from thermograph.studies.oil_heating import heater_run, oil_balance
+from thermograph.studies.runner import StudyContext
+from thermograph.studies.transforms import bearing_terms, piston_terms, with_oil_heater
+
+from study_engines import ETA, LHV
+
+#: Runs on the demo are cut at this time [s]: past the plunge (300-315 s) and long enough for the warm-up
+#: trends; the physics checked below holds at any duration.
+DEMO_T_END = 420.0
+NEEDS_A_COOLER = {"cooler-effectiveness"}
+
+
+@pytest.fixture(scope="module")
+def demo_results(demo_fuel, tmp_path_factory):
+    out = tmp_path_factory.mktemp("studies")
+    ctx = StudyContext(demo_fuel, t_end=DEMO_T_END)
+    results = {}
+    for name in STUDIES:
+        if name in NEEDS_A_COOLER:
+            continue
+        results[name] = run_study(name, demo_fuel, out / name, ctx=ctx)
+    return out, results
+
+
+def test_every_study_writes_study_json_table_plots_and_page(demo_results):
+    out, results = demo_results
+    assert set(results) == set(STUDIES) - NEEDS_A_COOLER
+    for name, r in results.items():
+        doc = json.loads((out / name / "study.json").read_text())
+        assert doc["study"] == name
+        assert doc["rows"], name
+        for row in doc["rows"]:  # the DESIGN.md schema
+            assert {"quantity", "value", "unit", "thesis"} <= set(row)
+            assert isinstance(row["quantity"], str) and isinstance(row["unit"], str)
+            assert row["value"] is None or isinstance(row["value"], float)
+            assert row["thesis"] is None or isinstance(row["thesis"], (int, float))
+        assert (out / name / "table.csv").read_text().count("\n") == len(r.table[1]) + 1
+        svgs = list((out / name).glob("*.svg"))
+        assert len(svgs) == len(r.plots) >= 1 and all(p.read_text().startswith("<svg") for p in svgs)
+        page = (out / name / "study.html").read_text()
+        assert "<script" not in page and str(escape(r.title)) in page
+        assert not list((out / name).glob(".*.tmp"))  # atomic writes leave no temporary files
+
+
+def test_verdicts_carry_the_numbers(demo_results):
+    _, results = demo_results
+    pen = results["hot-vs-cold"].value("cold-start penalty")
+    assert f"{pen:.1f} %" in results["hot-vs-cold"].verdict
+    share = results["friction-fuel"].value("friction saving for 1 % fuel, share of cycle friction work")
+    assert f"{share:.1f} %" in results["friction-fuel"].verdict
+
+
+def test_friction_fuel_slope_is_the_demo_fuels_own(demo_results):
+    # The demo's fuel is (brake + friction power) / (eta LHV) (conftest): its slope against friction work is
+    # exactly 1 / (eta LHV) [g/kJ]; the study's finite difference must find it (thermal feedback cannot move a
+    # fuel that depends on friction work only).
+    r = demo_results[1]["friction-fuel"]
+    assert r.value("fuel slope") == pytest.approx(1e6 / (ETA * LHV), rel=2e-3)
+    (_, w0, f0), (_, w1, f1), (_, w2, f2) = r.table[1]
+    # one-sided differences agree with the central one (fuel is linear in friction work here)
+    assert (f1 - f0) / (w1 - w0) == pytest.approx((f2 - f1) / (w2 - w1), rel=2e-3)
+    # Eq. 6.12 holds exactly for such a fuel: 0.01 (W_f + W_b) with no pumping
+    assert r.value("friction saving for 1 % fuel") == pytest.approx(
+        r.value("Eq. 6.12 estimate of the saving for 1 % fuel"), rel=5e-3)
+
+
+def test_oil_heater_lowers_fuel_monotonically_and_keeps_part_of_its_heat(demo_results):
+    r = demo_results[1]["oil-heating"]
+    cols = r.table[0]
+    rows = r.table[1]
+    power = [x[0] for x in rows]
+    for fuel_col, ret_col in (("fuel [g]", "retained [%]"), ("fuel, mist decoupled [g]", "retained, mist decoupled [%]")):
+        fuel = np.array([x[cols.index(fuel_col)] for x in rows])
+        assert np.all(np.diff(fuel) < 0), fuel_col  # more heat, warmer oil, less friction, less fuel
+        retained = [x[cols.index(ret_col)] for x in rows[1:]]
+        assert all(0 < v < 100 for v in retained), retained
+    assert power[0] == 0
+    assert r.value("largest oil balance closure error") < 1e-6
+
+
+def test_bulk_oil_model_responds_later_and_less_to_the_plunge(demo_results):
+    r = demo_results[1]["bulk-vs-local"]
+    # local: the liner follows the coolant within seconds; bulk: the sump oil lags behind its large capacity
+    assert r.value("rise time lag of the bulk-oil model") > 0
+    assert r.value("peak rise, local minus bulk") > 0
+
+
+def test_liner_offset_changes_friction_more_on_the_demo(demo_results):
+    r = demo_results[1]["local-temperature"]
+    # +10 K lowers viscosity, so both variants must reduce friction
+    assert r.value("friction reduction, +10 K on the mid-stroke liner") > 0
+    assert r.value("friction reduction, +10 K on the bearing oil") > 0
+
+
+def test_studies_say_what_the_engine_lacks(demo_fuel):
+    ctx = StudyContext(demo_fuel, t_end=10.0)
+    with pytest.raises(GraphError, match="no oil cooler"):
+        run_study("cooler-effectiveness", demo_fuel, ctx=ctx)
+    with pytest.raises(ThermographError, match="defines no 'fuel' signal"):
+        run_study("hot-vs-cold", demo_engine())
+    with pytest.raises(ThermographError, match="unknown study 'warp-drive'"):
+        run_study("warp-drive", demo_engine())
+
+
+def test_cli_study(tmp_path, capsys):
+    assert main(["study", "local-temperature", "demo", "--out", str(tmp_path), "--quiet"]) == 0
+    assert json.loads((tmp_path / "study.json").read_text())["study"] == "local-temperature"
+    assert "local-temperature:" in capsys.readouterr().out
+    assert main(["study", "nope", "demo", "--out", str(tmp_path)]) == 2
+    assert "unknown study 'nope'" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------------------------------- VIPER, short runs
+VIPER_T_END = 600.0  # the first two urban cycles of the aNEDC: oil and coolant warming, thermostat closed
+
+
+@pytest.fixture(scope="module")
+def viper_ctx(viper_graph):
+    return StudyContext(viper_graph, t_end=VIPER_T_END)
+
+
+def test_viper_cooler_sweep_raises_piston_friction_and_lowers_bearing_friction(viper_ctx):
+    from thermograph.studies.cooler_effectiveness import sweep
+    runs, pistons, bearings = sweep(viper_ctx, (0.2, 1.0), model=viper_ctx.compile())
+    assert set(pistons) >= {"piston_skirt", "piston_rings"} and set(bearings) >= {"main_bearings", "big_ends"}
+    lo, hi = runs
+    # Section 6.4.2: the better coupled oil warms (bearings fall) and the coolant, so the liner, cools (pistons rise)
+    assert hi.friction_of(pistons) > lo.friction_of(pistons)
+    assert hi.friction_of(bearings) < lo.friction_of(bearings)
+
+
+def test_viper_oil_heater_retained_share_and_closure(viper_ctx):
+    g, knob = with_oil_heater(viper_ctx.graph)
+    model = viper_ctx.compile(g)
+    runs = [heater_run(viper_ctx, model, knob, p, f"{p} W") for p in (0.0, 1000.0)]
+    assert runs[1].fuel_g < runs[0].fuel_g
+    b0, b1 = oil_balance(runs[0]), oil_balance(runs[1])
+    assert b0["closure_relative"] < 1e-6 and b1["closure_relative"] < 1e-6  # the oil group's balance closes
+    heat = 1000.0 * VIPER_T_END
+    retained = (b1["storage"] - b0["storage"]) / heat
+    assert 0 < retained < 1
+    # where the rest went: the changes of the oil's other terms account for the heater's energy
+    others = sum(b1["terms"].get(k, 0.0) - b0["terms"].get(k, 0.0) for k in set(b0["terms"]) | set(b1["terms"]))
+    assert others == pytest.approx(b1["storage"] - b0["storage"], rel=1e-6)
+    assert bearing_terms(viper_ctx.graph) and piston_terms(viper_ctx.graph)

@@ -1,0 +1,52 @@
+"""Study ``hot-vs-cold``: aNEDC fuel from an ambient (cold) start and from the fully warm state (Section 6.3.2).
+
+Definitions: cold-start fuel and hot-start fuel are the fuel over the aNEDC [kg]
+from every node at ambient and from the steady state at the workbook's hot-start
+point; the cold-start penalty is ``(cold - hot) / cold`` [%] (the thesis's
+"4.4 % reduction compared to 0.72 kg").
+"""
+
+from __future__ import annotations
+
+from thermograph.studies.plotting import cumulative_lines, time_lines
+from thermograph.studies.runner import StudyResult, Timer, percent, require_fuel, row
+from thermograph.studies.thesis import thesis_value
+
+NAME = "hot-vs-cold"
+CYCLE = "anedc"
+
+
+def _row(q, v, u):
+    return row(q, v, u, thesis_value(NAME, q))
+
+
+def study(ctx) -> StudyResult:
+    clock = Timer()
+    require_fuel(ctx.graph, NAME)
+    model = ctx.study_model()  # the study engine at its neutral knobs is the engine as built
+    cold = ctx.run(model, CYCLE, "cold", label="cold start")
+    hot = ctx.run(model, CYCLE, "hot", label="hot start")
+    pen = percent(cold.fuel_g - hot.fuel_g, cold.fuel_g)
+    fw_c, fw_h = cold.friction_total_J / 1e3, hot.friction_total_J / 1e3
+    rows = [_row("cold-start fuel", cold.fuel_g / 1e3, "kg"), _row("hot-start fuel", hot.fuel_g / 1e3, "kg"),
+            _row("cold-start penalty", pen, "%"), _row("friction work, cold start", fw_c, "kJ"),
+            _row("friction work, hot start", fw_h, "kJ"),
+            _row("extra friction work of the cold start", fw_c - fw_h, "kJ")]
+    groups = sorted(set(cold.groups_J) | set(hot.groups_J))
+    table = (["friction group", "cold start [kJ]", "hot start [kJ]", "cold / hot"],
+             [[grp, cold.groups_J.get(grp, 0) / 1e3, hot.groups_J.get(grp, 0) / 1e3,
+               cold.groups_J.get(grp, 0) / hot.groups_J[grp] if hot.groups_J.get(grp) else None] for grp in groups])
+    share_fric = percent(fw_c - fw_h, fw_c)
+    verdict = (f"Over the {CYCLE} the engine uses {cold.fuel_g / 1e3:.3f} kg of fuel from a cold start and "
+               f"{hot.fuel_g / 1e3:.3f} kg fully warm: the cold start costs {pen:.1f} % "
+               f"({'inside' if 3.5 <= pen <= 5.5 else 'outside'} the 3.5-5.5 % band around the thesis's 4.5 %). "
+               f"The cold start does {fw_c - fw_h:.0f} kJ more friction work ({share_fric:.0f} % of its "
+               f"{fw_c:.0f} kJ).")
+    plots = {"fuel_cumulative": cumulative_lines(cold.time, {"cold start": cold.series("fuel"),
+                                                             "hot start": hot.series("fuel")},
+                                                 "cumulative fuel [g]", "aNEDC fuel (thesis Fig. 6.8)"),
+             "friction": time_lines(cold.time, {"cold start": cold.series("FMEP:total"),
+                                                "hot start": hot.series("FMEP:total")},
+                                    "total FMEP [kPa]", "friction penalty of the cold start (thesis Fig. 6.9)")}
+    return StudyResult(NAME, "Hot versus cold start over the aNEDC", rows, verdict, table, plots,
+                       definitions=[__doc__.split("Definitions: ")[1].strip()], seconds=clock())

@@ -1,0 +1,93 @@
+"""Study ``oil-heat-sources``: where the oil's heat comes from over the aNEDC (Section 5.6, Figure 5.10, 7.1).
+
+Definitions: every term of the oil group's balance that crosses into the oil
+(links and flows from non-oil nodes, friction dissipated in oil nodes, heat
+sources) over the aNEDC from cold, from the solver's exact integrals, is put in
+one category by the element and the oil node it enters: ``cooler`` (an
+exchanger), ``mist`` (a link or node named mist), ``jets``, ``bearings`` (film
+nodes, bearing and big-end oil), ``head`` (valvetrain and head gallery),
+``galleries`` (block galleries), ``sump`` (the bulk oil's walls), ``pump``
+(the oil pump's heat) and otherwise the node's name. A category's net heat into
+the oil over the cycle is the sum of its terms; the shares are of the sum of the
+categories whose net heat is positive (the sources; negative ones are sinks).
+"""
+
+from __future__ import annotations
+
+from thermograph.studies.plotting import bars
+from thermograph.studies.runner import StudyResult, Timer, percent, row
+from thermograph.studies.thesis import thesis_value
+from thermograph.studies.transforms import bulk_oil_node, oil_nodes
+
+NAME = "oil-heat-sources"
+CYCLE = "anedc"
+
+
+def _row(q, v, u):
+    return row(q, v, u, thesis_value(NAME, q))
+
+
+def category(g, node: str, kind: str, element: str, sump: str) -> str:
+    """The heat-source category of one term of oil node ``node`` (see the module notes)."""
+    if kind == "link" and g.links[element].kind == "exchanger":
+        return "cooler"
+    if kind == "source":
+        return f"source {element}"
+    low, el = node.lower(), element.lower()
+    if "mist" in el or "mist" in low:
+        return "mist"
+    if "jet" in low:
+        return "jets"
+    if g.nodes[node].kind == "film" or "bearing" in low or "big_end" in low:
+        return "bearings"
+    if "valvetrain" in low or "cam" in low or "head" in low:
+        return "head"
+    if "gallery" in low:
+        return "galleries"
+    if node == sump:
+        return "sump"
+    if "pump" in low:
+        return "pump"
+    return node
+
+
+def heat_sources(d) -> dict[str, float]:
+    """Net heat into the oil over the run by category [J]."""
+    from thermograph.report.balances import node_terms
+    g = d.result.model.graph
+    oil = set(oil_nodes(g))
+    sump = bulk_oil_node(g)
+    out: dict[str, float] = {}
+    for x in node_terms(d.result):
+        if x.node not in oil or (x.other is not None and x.other in oil):
+            continue
+        c = category(g, x.node, x.kind, x.name, sump)
+        out[c] = out.get(c, 0.0) + x.total
+    return out
+
+
+def study(ctx) -> StudyResult:
+    clock = Timer()
+    d = ctx.run(ctx.study_model(), CYCLE, "cold", label="aNEDC")
+    cats = heat_sources(d)
+    positive = {k: v for k, v in cats.items() if v > 0}
+    total = sum(positive.values())
+    shares = {k: percent(v, total) for k, v in positive.items()}
+    ranked = sorted(shares, key=shares.get, reverse=True)
+    jets = shares.get("jets", 0.0)
+    nxt = max((v for k, v in shares.items() if k != "jets"), default=0.0)
+    rows = [_row("piston cooling jets share", jets, "%"), _row("jets lead over the next source", jets - nxt, "%"),
+            _row("heat into the oil from its sources", total / 1e3, "kJ")]
+    rows += [_row(f"share: {k}", shares[k], "%") for k in ranked if k != "jets"]
+    table = (["category", "net heat into the oil [kJ]", "share of the sources [%]"],
+             [[k, cats[k] / 1e3, shares.get(k)] for k in sorted(cats, key=cats.get, reverse=True)])
+    sinks = sorted((k for k, v in cats.items() if v < 0), key=cats.get)
+    verdict = (f"Over the aNEDC the oil takes {total / 1e3:.0f} kJ from its sources; the largest is {ranked[0]} with "
+               f"{shares[ranked[0]]:.0f} %" + (f", then {ranked[1]} with {shares[ranked[1]]:.0f} %"
+                                               if len(ranked) > 1 else "")
+               + f". The piston cooling jets give {jets:.0f} % (thesis 56 %, the largest single source)"
+               + (f"; the biggest sink is {sinks[0]} ({-cats[sinks[0]] / 1e3:.0f} kJ out)." if sinks else "."))
+    plots = {"sources": bars({k: cats[k] / 1e3 for k in sorted(cats, key=cats.get, reverse=True)},
+                             "net heat into the oil over the aNEDC [kJ]", "oil heat sources and sinks (Fig. 5.10)")}
+    return StudyResult(NAME, "Where the oil's heat comes from", rows, verdict, table, plots,
+                       definitions=[__doc__.split("Definitions: ")[1].strip()], seconds=clock())

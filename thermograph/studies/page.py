@@ -1,0 +1,49 @@
+"""Writing a study's outputs: ``study.json``, ``table.csv``, one SVG per plot and ``study.html``.
+
+Every file is written atomically (temporary file, then rename). The page is the
+Jinja template ``templates/study.html.j2`` (autoescaped; only the SVG this
+package generates is inserted as markup).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+
+from markupsafe import Markup
+
+from thermograph.report.files import atomic_write_text, write_json
+from thermograph.report.html import environment
+from thermograph.report.tables import fmt
+
+
+def table_csv(columns, rows) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(columns)
+    for r in rows:
+        w.writerow(["" if v is None else (f"{v:.6g}" if isinstance(v, float) else v) for v in r])
+    return buf.getvalue()
+
+
+def render(result, engine: str = "") -> str:
+    env = environment()
+    env.filters["cell"] = lambda v: fmt(v) if not isinstance(v, float) else (f"{v:.4g}" if v == v else "—")
+    return env.get_template("study.html.j2").render(
+        study=result, engine=engine, rows=result.rows, columns=list(result.table[0]), table=list(result.table[1]),
+        plots={k: Markup(v) for k, v in result.plots.items()})
+
+
+def write_study(result, out, engine: str = "") -> Path:
+    """Write the outputs of ``result`` into the folder ``out`` (created); returns the folder."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    doc = result.document()
+    doc["engine"] = engine
+    write_json(out / "study.json", doc)
+    atomic_write_text(out / "table.csv", table_csv(*result.table))
+    for stem, svg in result.plots.items():
+        atomic_write_text(out / f"{stem}.svg", svg)
+    atomic_write_text(out / "study.html", render(result, engine))
+    return out

@@ -1,0 +1,37 @@
+"""The studies by name (issue 5) and running one or all of them on an engine graph."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from thermograph.errors import ThermographError
+from thermograph.studies import (ancillary_pumps, bulk_vs_local, cooler_effectiveness, friction_fuel, hot_vs_cold,
+                                 local_temperature, oil_heat_sources, oil_heating, stop_start)
+from thermograph.studies.runner import StudyContext
+
+#: Study name -> its function ``study(ctx) -> StudyResult``, in the issue's order.
+STUDIES = {m.NAME: m.study for m in (hot_vs_cold, friction_fuel, oil_heating, cooler_effectiveness,
+                                     local_temperature, ancillary_pumps, stop_start, oil_heat_sources,
+                                     bulk_vs_local)}
+
+
+def study_names() -> list[str]:
+    return list(STUDIES)
+
+
+def run_study(name: str, graph, out=None, ctx: StudyContext | None = None, t_end: float | None = None,
+              progress=None):
+    """Run study ``name`` (or ``all``) on ``graph``; write its outputs into ``out`` (``out/<name>`` for all).
+
+    Returns the :class:`~thermograph.studies.runner.StudyResult` (a list of them for ``all``).
+    """
+    ctx = ctx or StudyContext(graph, t_end=t_end, progress=progress)
+    if name == "all":
+        return [run_study(n, graph, None if out is None else Path(out) / n, ctx) for n in STUDIES]
+    if name not in STUDIES:
+        raise ThermographError(f"unknown study {name!r}: expected one of {', '.join(STUDIES)} or all")
+    result = STUDIES[name](ctx)
+    if out is not None:
+        from thermograph.studies.page import write_study
+        write_study(result, out, graph.name)
+    return result

@@ -1,0 +1,59 @@
+"""The thesis's figures each study stands beside, and the bands of issue 5's "Done means".
+
+A band is ``(low, high)`` on the study row of the same quantity (None: open end).
+Relations of the issue ("piston friction rising", "jets the largest source",
+"later and less with the bulk-oil model") are rows of their own whose value
+must be positive, so every check is a number against a band.
+"""
+
+from __future__ import annotations
+
+#: (study, quantity) -> (thesis figure or None, band (low, high) or None, where the thesis says it)
+REFERENCE: dict[tuple[str, str], tuple[float | None, tuple | None, str]] = {
+    ("hot-vs-cold", "cold-start fuel"): (0.72, (0.72 * 0.95, 0.72 * 1.05), "Section 6.3.2: 0.72 kg"),
+    ("hot-vs-cold", "hot-start fuel"): (0.69, (0.69 * 0.95, 0.69 * 1.05), "Section 6.3.2: 0.69 kg"),
+    ("hot-vs-cold", "cold-start penalty"): (4.5, (3.5, 5.5), "Sections 6.3.2, 6.5, 7.1: 4.5 % (4.4 % in 6.3.2)"),
+    ("friction-fuel", "friction saving for 1 % fuel, share of cycle friction work"):
+        (7.0, (5.0, 9.0), "Section 6.3.3, Eq. 6.12: 7 %"),
+    ("friction-fuel", "friction saving for 1 % fuel"): (96.0, None, "Section 6.3.3: 96 kJ"),
+    ("oil-heating", "fuel benefit of 1 kW into the sump"): (1.0, (0.6, 1.3), "Section 6.4.4: just under 1 %"),
+    ("oil-heating", "share of 1 kW retained in the oil"): (30.0, (20.0, 40.0), "Section 7.1, abstract: about 30 %"),
+    ("oil-heating", "power for 1 % fuel"): (1000.0, None, "Section 6.4.4: 1 kW"),
+    ("oil-heating", "power for 1 % fuel, mist decoupled"): (350.0, None, "Section 6.4.4: about 350 W"),
+    ("oil-heating", "power for 1 % lowered by decoupling the mist"): (650.0, (0.0, None),
+                                                                       "Section 6.4.4: 1 kW -> 350 W"),
+    ("cooler-effectiveness", "fuel saving, effectiveness 0.2 -> 1.0"): (0.35, (None, 0.6),
+                                                                        "Sections 6.4.2, 7.1: 0.3-0.4 %"),
+    ("cooler-effectiveness", "piston friction change, 0.2 -> 1.0"): (None, (0.0, None),
+                                                                     "Section 6.4.2: piston friction increases"),
+    ("cooler-effectiveness", "bearing friction change, 0.2 -> 1.0"): (None, (None, 0.0),
+                                                                      "Section 6.4.2: bearing friction falls"),
+    ("local-temperature", "friction reduction, +10 K on the mid-stroke liner"): (2.3, None, "Section 7.1: 2.3 %"),
+    ("local-temperature", "friction reduction, +10 K on the bearing oil"): (1.2, None, "Section 7.1: 1.2 %"),
+    ("local-temperature", "liner advantage (liner minus bearing reduction)"): (1.1, (0.0, None),
+                                                                               "Section 4.7: liner better"),
+    ("ancillary-pumps", "fuel to drive the coolant pump"): (8.8, None, "Table 6.1: 8.8 g"),
+    ("ancillary-pumps", "fuel to drive the oil pump"): (21.0, None, "Table 6.1: 21 g"),
+    ("ancillary-pumps", "fuel to drive the fuel pump"): (4.3, None, "Table 6.1: 4.3 g"),
+    ("ancillary-pumps", "fuel to drive all pumps"): (34.1, None, "Table 6.1 sum (31 g in Section 6.4.4)"),
+    ("ancillary-pumps", "fuel saving of 1 kW driving the pumps"): (4.7, None, "Sections 6.4.4, 7.1: 4.7 %"),
+    ("stop-start", "fuel saving of stop-start"): (5.0, None, "Section 6.4.1: 5 %"),
+    ("oil-heat-sources", "piston cooling jets share"): (56.0, None, "Section 7.1: 56 %"),
+    ("oil-heat-sources", "jets lead over the next source"): (None, (0.0, None), "Section 7.1: jets the largest"),
+    ("bulk-vs-local", "rise time lag of the bulk-oil model"): (None, (0.0, None),
+                                                              "Section 4.8, Fig. 4.20: bulk responds later"),
+    ("bulk-vs-local", "peak rise, local minus bulk"): (None, (0.0, None), "Section 4.8, Fig. 4.20: bulk rises less"),
+}
+
+
+def thesis_value(study: str, quantity: str):
+    ref = REFERENCE.get((study, quantity))
+    return None if ref is None else ref[0]
+
+
+def within(value, band) -> bool | None:
+    """True/False when ``value`` is inside/outside ``band`` (low, high); None without a band or value."""
+    if band is None or value is None:
+        return None
+    lo, hi = band
+    return (lo is None or value >= lo) and (hi is None or value <= hi)
