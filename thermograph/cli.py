@@ -115,16 +115,21 @@ def cmd_run(args) -> int:
         if bar is not None:
             bar.close()
     summary = engine_summary(result, cycle=cycle, start=start)
-    result.to_csv(out / "timeseries.csv")
-    write_json(out / "summary.json", summary)
-    write_run_report(out / "report.html", result, summary)
-    write_audit(out / "audit.xlsx", result, summary)
+    summary["guard"] = result.guard.as_dict()  # closure and physical bounds (thermograph.simulate.guard)
+    from thermograph.report.files import staged_outputs
+    with staged_outputs(out) as stage:  # all four files or (Ctrl-C, error) the previous run's four
+        result.to_csv(stage("timeseries.csv"))
+        write_json(stage("summary.json"), summary)
+        write_run_report(stage("report.html"), result, summary)
+        write_audit(stage("audit.xlsx"), result, summary)
     if not args.quiet:
         e = summary["energy"]
         print(f"thermograph: {summary['duration_s']:.0f} s in {result.stats.wall_s:.2f} s wall; energy closure "
               f"{e['closure_relative']:.2e} ({'closes' if e['closes'] else 'DOES NOT CLOSE'}); friction "
               f"{e['friction']:.1f} kJ; outputs in {out}/", file=sys.stderr)
-    return 0 if summary["energy"]["closes"] else 1
+        for b in summary["guard"]["bounds"]:
+            print(f"thermograph: physical bound violated: {b}", file=sys.stderr)
+    return 0 if summary["guard"]["ok"] else 1
 
 
 def cmd_equations(args) -> int:
@@ -141,24 +146,21 @@ def cmd_compare(args) -> int:
 
 
 def cmd_diagnose(args) -> int:
+    import inspect
     from thermograph.validate.commands import run_diagnose
+    extra = {}
+    if args.force:  # overwrite an existing patched workbook (never the input: run_diagnose refuses that)
+        if "force" not in inspect.signature(run_diagnose).parameters:
+            raise ThermographError("--force is not supported by diagnose in this version: remove the existing "
+                                   "output workbook or choose another --out")
+        extra["force"] = True
     return run_diagnose(load_graph(args.workbook), args.workbook, args.measurements, args.out, args.apply,
-                        args.cycle, args.start, args.quiet)
+                        args.cycle, args.start, args.quiet, **extra)
 
 
 def cmd_new(args) -> int:
     from thermograph.sheets.template import new_workbook
     print(f"wrote {new_workbook(args.path, force=args.force)}")
-    return 0
-
-
-def cmd_study(args) -> int:
-    from thermograph.studies.registry import run_study
-    graph = load_graph(args.workbook)
-    say = None if args.quiet else (lambda text: print(f"thermograph: study run: {text}", file=sys.stderr))
-    results = run_study(args.name, graph, Path(args.out), progress=say)
-    for r in results if isinstance(results, list) else [results]:
-        print(f"{r.name}: {r.verdict}")
     return 0
 
 
@@ -194,13 +196,6 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--out", default="out", help="output folder (default ./out; 'all' writes one folder per study)")
     st.add_argument("--quiet", action="store_true", help="print nothing but the verdicts and errors")
     st.set_defaults(func=cmd_study)
-    st = sub.add_parser("study", help="run one of the thesis's studies (or all) and write tables, plots and a page")
-    st.add_argument("name", help="hot-vs-cold, friction-fuel, oil-heating, cooler-effectiveness, local-temperature, "
-                    "ancillary-pumps, stop-start, oil-heat-sources, bulk-vs-local or all")
-    st.add_argument("workbook", help="engine workbook (.xlsx) or 'viper', 'demo'")
-    st.add_argument("--out", default="out", help="output folder (default ./out; 'all' writes one folder per study)")
-    st.add_argument("--quiet", action="store_true", help="print nothing but the verdicts and errors")
-    st.set_defaults(func=cmd_study)
     e = sub.add_parser("equations", help="print node energy balances exactly as compiled")
     e.add_argument("workbook", help="engine workbook (.xlsx) or 'demo'")
     e.add_argument("--node", help="one node (default: all)")
@@ -220,6 +215,8 @@ def build_parser() -> argparse.ArgumentParser:
         if name == "diagnose":
             c.add_argument("--apply", type=int, metavar="N", help="add ranked candidate N to a new workbook and "
                            "re-run")
+            c.add_argument("--force", action="store_true", help="with --apply: overwrite an existing patched "
+                           "workbook in --out (never the input workbook)")
         c.set_defaults(func=func)
     return p
 

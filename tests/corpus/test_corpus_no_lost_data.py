@@ -1,0 +1,227 @@
+"""No lost data: every writer goes through a temporary file and a rename, inputs are never overwritten,
+``new`` and ``diagnose --apply`` refuse to overwrite without ``--force``, and Ctrl-C leaves no half-written files.
+"""
+
+import builtins
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from corpus_builders import assert_user_error, run_cli, workbook
+from thermograph.errors import ThermographError, WorkbookError
+
+OLD = b"the previous, complete file\n"
+CYCLE = "fixed:1500:40:60"
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    """A short run of the corpus engine and its summary (what ``thermograph run`` writes)."""
+    from thermograph.cli import _schedule, load_graph
+    from thermograph.compile import compile_graph
+    from thermograph.report.summary import engine_summary
+    from thermograph.simulate import simulate
+    g = load_graph(str(workbook(tmp_path_factory.mktemp("engine"))))
+    model = compile_graph(g)
+    cycle, sched, T0 = _schedule(model, CYCLE, "20")
+    result = simulate(model, sched, start=T0)
+    return g, result, engine_summary(result, cycle=cycle, start="20")
+
+
+def _writers(run):
+    from thermograph.report.excel import write_audit
+    from thermograph.report.files import write_json
+    from thermograph.report.html import write_run_report
+    from thermograph.sheets.template import new_workbook
+    from thermograph.sheets.workbook import write_workbook
+    from thermograph.validate.report import atomic_write
+    from thermograph.validate.report import write_json as write_validate_json
+    g, result, summary = run
+    return {
+        "timeseries.csv": lambda p: result.to_csv(p),
+        "summary.json": lambda p: write_json(p, summary),
+        "report.html": lambda p: write_run_report(p, result, summary),
+        "audit.xlsx": lambda p: write_audit(p, result, summary),
+        "diagnosis.json": lambda p: write_validate_json(p, {"verdict": "x"}),
+        "diagnosis.html": lambda p: atomic_write(p, "<p>x</p>"),
+        "patched.xlsx": lambda p: write_workbook(g, p, force=True),
+        "new.xlsx": lambda p: new_workbook(p, force=True),
+    }
+
+
+WRITERS = ["timeseries.csv", "summary.json", "report.html", "audit.xlsx", "diagnosis.json", "diagnosis.html",
+           "patched.xlsx", "new.xlsx"]
+
+
+@pytest.mark.parametrize("name", WRITERS)
+def test_an_interrupted_writer_keeps_the_previous_file(tmp_path, monkeypatch, run, name):
+    target = tmp_path / name
+    target.write_bytes(OLD)
+    opened = []
+    real_open = builtins.open
+
+    def spy_open(file, mode="r", *args, **kwargs):
+        if any(c in mode for c in "wax+"):
+            opened.append(os.path.abspath(file))
+        return real_open(file, mode, *args, **kwargs)
+
+    def interrupted(src, dst):
+        raise KeyboardInterrupt  # Ctrl-C at the last moment, just before the rename
+    monkeypatch.setattr(builtins, "open", spy_open)
+    monkeypatch.setattr(os, "replace", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        _writers(run)[name](target)
+    assert target.read_bytes() == OLD  # the previous file, complete
+    assert sorted(p.name for p in tmp_path.iterdir()) == [name]  # the temporary file is gone
+    assert str(target) not in opened  # the target itself was never opened for writing
+
+
+@pytest.mark.parametrize("name", WRITERS)
+def test_a_writer_replaces_the_file_whole(tmp_path, run, name):
+    target = tmp_path / name
+    target.write_bytes(OLD)
+    _writers(run)[name](target)
+    assert target.read_bytes() != OLD and target.stat().st_size > 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == [name]
+
+
+@pytest.mark.xfail(strict=True, reason="validate/measurements.py Measurements.to_csv (used by the synthetic "
+                                       "measurement tool) writes the file in place with Path.write_text")
+def test_measurement_writer_is_atomic(tmp_path, monkeypatch):
+    import numpy as np
+    from thermograph.validate.measurements import Measurements
+    m = Measurements(np.array([0.0, 1.0]), {"T:coolant": np.array([293.15, 294.15])})
+    target = tmp_path / "m.csv"
+    target.write_bytes(OLD)
+    monkeypatch.setattr(os, "replace", lambda a, b: (_ for _ in ()).throw(KeyboardInterrupt))
+    real = type(target).write_text
+
+    def interrupted_write(self, *args, **kwargs):
+        real(self, "time_s,T:coo")  # a half-written file, then Ctrl-C
+        raise KeyboardInterrupt
+    monkeypatch.setattr(type(target), "write_text", interrupted_write)
+    with pytest.raises(KeyboardInterrupt):
+        m.to_csv(target)
+    assert target.read_bytes() == OLD
+
+
+def test_new_refuses_to_overwrite_without_force(tmp_path, capsys):
+    path = tmp_path / "mine.xlsx"
+    path.write_bytes(OLD)
+    code, err = run_cli(["new", str(path)], capsys)
+    assert_user_error(code, err, r"mine.xlsx: the file exists; pass --force to overwrite it")
+    assert path.read_bytes() == OLD
+    assert run_cli(["new", str(path), "--force"], capsys)[0] == 0
+    import openpyxl
+    assert "Nodes" in openpyxl.load_workbook(path).sheetnames
+
+
+def test_run_outputs_are_a_set_an_interrupted_run_keeps_the_previous_set(tmp_path, capsys, monkeypatch):
+    out = tmp_path / "out"
+    engine = workbook(tmp_path)
+    assert run_cli(["run", str(engine), "--cycle", CYCLE, "--start", "20", "--out", str(out), "--quiet"], capsys)[0] == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    assert sorted(before) == ["audit.xlsx", "report.html", "summary.json", "timeseries.csv"]
+    assert json.loads(before["summary.json"])["guard"]["ok"] is True
+
+    import thermograph.report.excel as excel
+
+    def ctrl_c(*args, **kwargs):
+        raise KeyboardInterrupt  # after timeseries.csv, summary.json and report.html of the new run are written
+    monkeypatch.setattr(excel, "write_audit", ctrl_c)
+    code, err = run_cli(["run", str(engine), "--cycle", "fixed:2000:60:30", "--start", "20", "--out", str(out),
+                         "--quiet"], capsys)
+    assert code == 130 and err == "thermograph: interrupted\n"
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before  # not a mix of two runs
+
+
+def test_ctrl_c_during_a_run(tmp_path):
+    # a subprocess and a real SIGINT: the corpus engine over a 20000 s fixed point integrates in a fraction of a
+    # second and then spends seconds writing 20001 output rows; the signal comes when the progress bar reaches
+    # 100 %, i.e. while the outputs are being written
+    engine = workbook(tmp_path)
+    out = tmp_path / "out"
+    out.mkdir()
+    for name in ("timeseries.csv", "summary.json", "report.html", "audit.xlsx"):
+        (out / name).write_bytes(OLD)
+    proc = subprocess.Popen([sys.executable, "-m", "thermograph.cli", "run", str(engine), "--cycle",
+                             "fixed:1500:40:20000", "--start", "20", "--out", str(out)],
+                            stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    lines = []
+    try:
+        t0 = time.monotonic()
+        for line in proc.stderr:
+            lines.append(line)
+            if "100.0 %" in line:
+                time.sleep(0.2)
+                proc.send_signal(signal.SIGINT)
+                break
+            assert time.monotonic() - t0 < 60, lines
+        rest = proc.stderr.read()
+        code = proc.wait(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert code == 130, lines + [rest]
+    assert rest == "thermograph: interrupted\n"  # one line, no traceback
+    assert sorted(p.name for p in out.iterdir()) == ["audit.xlsx", "report.html", "summary.json", "timeseries.csv"]
+    assert all((out / n).read_bytes() == OLD for n in ("timeseries.csv", "summary.json", "report.html", "audit.xlsx"))
+
+
+def test_ctrl_c_while_simulating_writes_nothing(tmp_path, capsys, monkeypatch):
+    import thermograph.simulate as sim
+
+    def ctrl_c(*args, **kwargs):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(sim, "simulate", ctrl_c)
+    out = tmp_path / "out"
+    code, err = run_cli(["run", str(workbook(tmp_path)), "--cycle", CYCLE, "--out", str(out), "--quiet"], capsys)
+    assert code == 130 and err == "thermograph: interrupted\n"
+    assert not out.exists() or list(out.iterdir()) == []
+
+
+def test_diagnose_passes_force_through(tmp_path, capsys, monkeypatch):
+    import thermograph.validate.commands as commands
+    calls = []
+
+    def with_force(graph, source, measurements, out, apply=None, cycle=None, start=None, quiet=False, force=False):
+        calls.append(force)
+        return 0
+    monkeypatch.setattr(commands, "run_diagnose", with_force)
+    engine = str(workbook(tmp_path))
+    assert run_cli(["diagnose", engine, "--measurements", "m.csv", "--apply", "1", "--force"], capsys)[0] == 0
+    assert run_cli(["diagnose", engine, "--measurements", "m.csv", "--apply", "1"], capsys)[0] == 0
+    assert calls == [True, False]
+
+    def without_force(graph, source, measurements, out, apply=None, cycle=None, start=None, quiet=False):
+        return 0
+    monkeypatch.setattr(commands, "run_diagnose", without_force)
+    code, err = run_cli(["diagnose", engine, "--measurements", "m.csv", "--apply", "1", "--force"], capsys)
+    assert_user_error(code, err, r"^--force is not supported by diagnose in this version")
+
+
+def test_the_patched_workbook_never_overwrites(tmp_path, run):
+    from thermograph.validate.commands import _patched_path
+    from thermograph.validate.report import write_patched_workbook
+    g = run[0]
+    existing = tmp_path / "engine_with_candidate_1.xlsx"
+    existing.write_bytes(OLD)
+    with pytest.raises(WorkbookError, match=r"engine_with_candidate_1.xlsx: the file exists; pass force=True "
+                                            r"\(--force\) to overwrite it"):
+        write_patched_workbook(g, existing)
+    assert existing.read_bytes() == OLD
+    # the input itself, reached through a link in the output folder, is refused whatever --force says
+    src = tmp_path / "engine.xlsx"
+    src.write_bytes(OLD)
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "engine_with_candidate_2.xlsx").symlink_to(src)
+    with pytest.raises(ThermographError, match=r"the patched workbook would overwrite the input"):
+        _patched_path(str(src), out, 2)
+    assert src.read_bytes() == OLD
