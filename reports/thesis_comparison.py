@@ -11,7 +11,6 @@ and whether the value is inside it. Nothing is tuned per study: the engine is th
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from pathlib import Path
@@ -46,9 +45,12 @@ def comparison_rows(results) -> list[dict]:
             thesis, band, where = ref
             v = x["value"]
             diff = None if v is None or thesis is None else v - thesis
+            ok = within(v, band)
+            if band is not None and v is None:
+                ok = False  # a figure the study could not produce misses its band
             out.append({"study": r.name, "quantity": x["quantity"], "unit": x["unit"], "thermograph": v,
                         "thesis": thesis, "difference": diff, "band": list(band) if band else None,
-                        "within_band": within(v, band), "thesis_source": where})
+                        "within_band": ok, "thesis_source": where})
     return out
 
 

@@ -50,10 +50,10 @@ def study(ctx, values=EFFECTIVENESS) -> StudyResult:
     Wt = np.array([d.friction_total_J / 1e3 for d in runs])
     saving = percent(fuel[0] - fuel[-1], fuel[0])
     dp, db = percent(Wp[-1] - Wp[0], Wp[0]), percent(Wb[-1] - Wb[0], Wb[0])
-    rows = [_row(f"fuel saving, effectiveness {values[0]:g} -> {values[-1]:g}", saving, "%"),
-            _row(f"piston friction change, {values[0]:g} -> {values[-1]:g}", dp, "%"),
-            _row(f"bearing friction change, {values[0]:g} -> {values[-1]:g}", db, "%"),
-            _row(f"total friction change, {values[0]:g} -> {values[-1]:g}", percent(Wt[-1] - Wt[0], Wt[0]), "%")]
+    rows = [_row(f"fuel saving, effectiveness {values[0]:.1f} -> {values[-1]:.1f}", saving, "%"),
+            _row(f"piston friction change, {values[0]:.1f} -> {values[-1]:.1f}", dp, "%"),
+            _row(f"bearing friction change, {values[0]:.1f} -> {values[-1]:.1f}", db, "%"),
+            _row(f"total friction change, {values[0]:.1f} -> {values[-1]:.1f}", percent(Wt[-1] - Wt[0], Wt[0]), "%")]
     sump, cool = f"T:{bulk_oil_node(ctx.graph)}", f"T:{coolant_node(ctx.graph)}"
     table = (["effectiveness", "fuel [g]", "piston friction [kJ]", "bearing friction [kJ]", "total friction [kJ]",
               "final sump oil [degC]", "final coolant [degC]"],

@@ -37,7 +37,7 @@ def study(ctx) -> StudyResult:
              [[grp, cold.groups_J.get(grp, 0) / 1e3, hot.groups_J.get(grp, 0) / 1e3,
                cold.groups_J.get(grp, 0) / hot.groups_J[grp] if hot.groups_J.get(grp) else None] for grp in groups])
     share_fric = percent(fw_c - fw_h, fw_c)
-    verdict = (f"Over the {CYCLE} the engine uses {cold.fuel_g / 1e3:.3f} kg of fuel from a cold start and "
+    verdict = (f"Over the aNEDC the engine uses {cold.fuel_g / 1e3:.3f} kg of fuel from a cold start and "
                f"{hot.fuel_g / 1e3:.3f} kg fully warm: the cold start costs {pen:.1f} % "
                f"({'inside' if 3.5 <= pen <= 5.5 else 'outside'} the 3.5-5.5 % band around the thesis's 4.5 %). "
                f"The cold start does {fw_c - fw_h:.0f} kJ more friction work ({share_fric:.0f} % of its "

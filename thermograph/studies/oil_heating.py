@@ -7,7 +7,9 @@ whole cycle from a cold start. Fuel benefit is ``(fuel(0 W) - fuel(P)) / fuel(0 
 nodes at the end of the cycle (sum of C dT of the oil group's state nodes, from
 the energy audit) over the heat the heater put in; the rest left the oil by
 changed exchanges with the structure, the coolant (oil cooler) and the ambient
-(less friction heat counts too). The oil group's balance closure
+(less friction heat counts too). The time-resolved share
+``(S_oil(P, t) - S_oil(0 W, t)) / (P t)`` is plotted and its mean over the cycle
+reported beside it. The oil group's balance closure
 ``|heat in - storage| / heat in`` is reported for every run. The mist-decoupled
 engine has the crankcase mist links to the walls removed; its benefit is also
 measured against the standard engine at 0 W. Power for 1 % is the linear
@@ -44,6 +46,25 @@ def oil_balance(d) -> dict:
             "closure_relative": abs(heat_in - storage) / scale, "exact": oil["exact"]}
 
 
+def oil_storage(d) -> np.ndarray:
+    """Heat stored in the oil group's state nodes since the start, over time: sum of C (T(t) - T(0)). [J]"""
+    r = d.result
+    g = r.model.graph
+    caps = r.model.capacities()
+    out = np.zeros(len(r.time))
+    for i, s in enumerate(r.model.states):
+        if g.nodes[s].group == "oil":
+            out += caps[i] * (r.T[i] - r.T[i][0])
+    return out
+
+
+def retained_over_time(d0, d, power: float) -> np.ndarray:
+    """Share of the heater's energy so far that the oil still holds, over time [%] (NaN at t = 0)."""
+    t = d.time - d.time[0]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(t > 0, 100.0 * (oil_storage(d) - oil_storage(d0)) / (power * t), np.nan)
+
+
 def heater_run(ctx, model, knob, power, label):
     if knob.kind == "parameter":
         return ctx.run(model.with_parameters(**{knob.name: power}), CYCLE, "cold", label=label)
@@ -77,14 +98,34 @@ def study(ctx, powers=POWERS) -> StudyResult:
                          for b, p in zip(bal, powers)])
 
     ret_s, ret_d = retained(bal_s), retained(bal_d)
-    p1_s = interpolate_crossing(powers, ben_s, 1.0)
-    p1_d = 0.0 if ben_d[0] >= 1.0 else interpolate_crossing(powers, ben_d, 1.0)
+    k_plot = (powers.index(1000.0) if 1000.0 in powers else len(powers) - 1)
+    share_t = retained_over_time(std[0], std[k_plot], powers[k_plot])
+    share_t_d = retained_over_time(dec[0], dec[k_plot], powers[k_plot])
+    notes = []
+
+    def power_for_one_percent(ben, label):
+        if ben[0] >= 1.0:
+            return 0.0
+        p = interpolate_crossing(powers, ben, 1.0)
+        if np.isfinite(p) or len(powers) < 2 or ben[-1] <= ben[-2]:
+            return p
+        # not reached in the sweep: the benefit is close to linear in P, extend the last segment
+        p = powers[-1] + (1.0 - ben[-1]) * (powers[-1] - powers[-2]) / (ben[-1] - ben[-2])
+        notes.append(f"Power for 1 % ({label}) is not reached within {powers[-1]:g} W: {p:.0f} W is the linear "
+                     f"extrapolation of the last two points.")
+        return p
+
+    p1_s = power_for_one_percent(ben_s, "standard mist")
+    p1_d = power_for_one_percent(ben_d, "mist decoupled")
     at = {p: i for i, p in enumerate(powers)}
     k1 = at.get(1000.0)
     rows = [_row("fuel benefit of 1 kW into the sump", ben_s[k1] if k1 is not None else None, "%"),
             _row("share of 1 kW retained in the oil", ret_s[k1] if k1 is not None else None, "%"),
             _row("fuel benefit of 1 kW, mist decoupled", ben_d[k1] if k1 is not None else None, "%"),
             _row("share of 1 kW retained in the oil, mist decoupled", ret_d[k1] if k1 is not None else None, "%"),
+            _row(f"cycle mean of the share retained, {powers[k_plot]:g} W", float(np.nanmean(share_t)), "%"),
+            _row(f"cycle mean of the share retained, {powers[k_plot]:g} W, mist decoupled",
+                 float(np.nanmean(share_t_d)), "%"),
             _row("fuel benefit of decoupling the mist alone", ben_d[0], "%"),
             _row("power for 1 % fuel", p1_s, "W"), _row("power for 1 % fuel, mist decoupled", p1_d, "W"),
             _row("power for 1 % lowered by decoupling the mist",
@@ -100,10 +141,8 @@ def study(ctx, powers=POWERS) -> StudyResult:
     if k1 is not None:
         where = {k: (bal_s[k1]["terms"].get(k, 0.0) - bal_s[0]["terms"].get(k, 0.0)) / 1e3
                  for k in sorted(set(bal_s[k1]["terms"]) | set(bal_s[0]["terms"]))}
-        notes = ["Change of each oil heat term at 1 kW against 0 W [kJ]: "
-                 + "; ".join(f"{k}: {v:+.0f}" for k, v in where.items())]
-    else:
-        notes = []
+        notes.append("Change of each oil heat term at 1 kW against 0 W [kJ]: "
+                     + "; ".join(f"{k}: {v:+.0f}" for k, v in where.items()))
     b1 = ben_s[k1] if k1 is not None else float("nan")
     r1 = ret_s[k1] if k1 is not None else float("nan")
     lower = np.isfinite(p1_s) and np.isfinite(p1_d) and p1_d < p1_s
@@ -111,8 +150,9 @@ def study(ctx, powers=POWERS) -> StudyResult:
                f"and {r1:.0f} % of the added heat is still in the oil at the end (thesis about 30 %; band 20-40 %). "
                f"1 % of fuel needs {p1_s:.0f} W with the standard mist and {p1_d:.0f} W with the mist decoupled "
                f"from the crankcase walls (thesis 1 kW and about 350 W): decoupling "
-               f"{'lowers' if lower else 'does not lower'} the power needed."
-               .replace("nan W", "more than the largest power swept"))
+               f"{'lowers' if lower else 'does not lower'} the power needed"
+               + (f" (beyond {powers[-1]:g} W extrapolated)." if any("extrapolation" in n for n in notes) else ".")
+               ).replace("nan W", "more than the largest power swept")
     sump = f"T:{bulk_oil_node(ctx.graph)}"
     i_plot = k1 if k1 is not None else len(powers) - 1
     plots = {"benefit": xy_lines({"standard mist": (np.array(powers), ben_s), "mist decoupled": (np.array(powers),
@@ -123,6 +163,9 @@ def study(ctx, powers=POWERS) -> StudyResult:
                                    "mist decoupled": (np.array(powers[1:]), ret_d[1:])},
                                   "heater power [W]", "retained in the oil [%]",
                                   "share of the added heat retained in the oil (Fig. 6.23)", markers=True),
+             "retained_over_time": time_lines(std[0].time, {"standard mist": share_t, "mist decoupled": share_t_d},
+                                              "retained in the oil [%]",
+                                              f"share of the heat of {powers[k_plot]:g} W still in the oil"),
              "sump_oil": time_lines(std[0].time, {"0 W": std[0].series(sump) - KELVIN,
                                                   f"{powers[i_plot]:g} W": std[i_plot].series(sump) - KELVIN,
                                                   f"{powers[i_plot]:g} W, mist decoupled":
