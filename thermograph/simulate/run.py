@@ -142,6 +142,9 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
         ts.append(np.array([0.0]))
         zs.append(z0[:, None].copy())
         ss.append(s_cur[:, None].copy())
+    # fun() checks every derivative and reports non-finite ones by node: numpy's warnings would only add noise
+    # (a RuntimeWarning line before the one-paragraph error)
+    numpy_errors = np.seterr(invalid="ignore", divide="ignore", over="ignore")
     try:
         while t0 < t_end:
             t1 = float(stops[stops > t0][0])
@@ -172,6 +175,8 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
         if exc.partial is None and ts:
             exc.partial = _assemble(model, schedule, ts, zs, ss, events_log, stats, wall0, x0, z0)
         raise
+    finally:
+        np.seterr(**numpy_errors)
     if progress is not None:
         progress(t_end, t_end)
     result = _assemble(model, schedule, ts, zs, ss, events_log, stats, wall0, x0, z0)
