@@ -164,9 +164,24 @@ class StudyContext:
 
     def run(self, model, cycle="anedc", start="cold", inputs: dict | None = None, label: str = "",
             t_end: float | None = None, hot_inputs: dict | None = None) -> RunDigest:
-        """Run ``model`` over ``cycle`` from ``start`` (``cold``, ``hot`` or a temperature [K]).
+        """Run ``model`` over ``cycle`` and digest the result.
 
-        ``inputs`` holds constant values of further inputs (a heater power [W]).
+        Parameters
+        ----------
+        model
+            A compiled model (a study variant).
+        cycle
+            A cycle name or spec for :func:`~thermograph.engine.cycles.get_cycle`, or a DriveCycle.
+        start
+            ``"cold"`` (every node at ambient), ``"hot"`` (the fully warm steady state) or a start
+            temperature. [K]
+        inputs
+            Constant values of further inputs, e.g. a heater power. [W]
+        t_end
+            End of the run, capped at the cycle's end (default: the context's cap, else the cycle). [s]
+        hot_inputs
+            Inputs of the fully warm point of a hot start (default: the workbook's ``hot_start``; ``{}``
+            takes the cycle's first inputs). [rev/min, N m]
         """
         from thermograph.simulate import Schedule, simulate
         cyc = self.cycle(cycle) if isinstance(cycle, str) else cycle
