@@ -109,6 +109,11 @@ class CompiledModel:
         self.q = len(self.quadrature_names)
         self._obs_index = {name: i for i, name in enumerate(self.observable_names)}
 
+    def __reduce__(self):
+        # pickles as what it was built from (the generated module is executed again, once per process):
+        # how a model travels to the workers of a distributed sweep
+        return (CompiledModel, (self.graph, self.source, self.meta, self._p_base, self.info))
+
     # ---------------------------------------------------------------- parameters
     def _set_constants(self):
         # parameter-only subexpressions of the right-hand side, and Python-float copies for the scalar path

@@ -1,0 +1,94 @@
+"""Parameter sweeps (thermograph.simulate.sweep): grid, serial run, and a Dask LocalCluster giving the same numbers.
+
+References: the steady state of a heated mass, T = T_amb + Q / (h A), reached after
+many time constants; the serial sweep itself for the distributed one (same chunks,
+same code: identical floats).
+"""
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from thermograph.compile import compile_graph
+from thermograph.errors import ThermographError
+from thermograph.graph import EngineGraph
+from thermograph.simulate import Schedule
+from thermograph.simulate.sweep import grid, parse_vary, sweep
+
+T_AMB = 293.15
+
+
+def _model():
+    g = EngineGraph("heated")
+    g.input("T_amb")
+    g.solid("mass", g.parameter("C", 200.0, "J/K"))
+    g.boundary("ambient", sp.Symbol("T_amb", real=True))
+    g.convection("to_air", "mass", "ambient", area=g.parameter("A", 0.5, "m^2"), h=g.parameter("h", 10.0, "W/(m^2 K)"))
+    g.source("heater", g.parameter("Q", 100.0, "W"), "mass")
+    g.parameter("hA", sp.Symbol("h", real=True) * sp.Symbol("A", real=True), "W/K")
+    return compile_graph(g)
+
+
+def test_parse_vary_and_grid():
+    name, vals = parse_vary("h_ambient=5:20:4")
+    assert name == "h_ambient" and np.allclose(vals, [5.0, 10.0, 15.0, 20.0])
+    cells = grid({"a": [1.0, 2.0], "b": [10.0, 20.0, 30.0]})
+    assert len(cells) == 6 and cells[0] == {"a": 1.0, "b": 10.0} and cells[1] == {"a": 1.0, "b": 20.0}
+    with pytest.raises(ThermographError, match="NAME=START:STOP:COUNT"):
+        parse_vary("h_ambient=5:20")
+    with pytest.raises(ThermographError, match="COUNT must be at least 1"):
+        parse_vary("h=1:2:0")
+
+
+def test_serial_sweep_reaches_the_steady_states():
+    m = _model()
+    sched = Schedule({"T_amb": T_AMB})
+    # time constant C / (hA) is at most 200 / 2.5 = 80 s: 3000 s is > 35 of them, so the end is the steady state
+    res = sweep(m, {"h": [5.0, 10.0, 20.0], "Q": [50.0, 100.0]}, sched, 3000.0, start=T_AMB, scheduler="serial",
+                chunk=4, output_dt=100.0)
+    assert res.stats["tasks"] == 2 and len(res.variants) == 6
+    for b, v in enumerate(res.variants):
+        assert res.final[b, 0] == pytest.approx(T_AMB + v["Q"] / (v["h"] * 0.5), abs=1e-3)
+    assert np.all(res.closure_relative < 1e-9)
+    row = res.rows()[0]
+    assert row["h"] == 5.0 and row["T_end:mass"] == pytest.approx(res.final[0, 0] - 273.15)
+
+
+def test_local_cluster_gives_the_serial_numbers():
+    pytest.importorskip("dask.distributed")
+    m = _model()
+    sched = Schedule({"T_amb": T_AMB})
+    vary = {"h": np.linspace(4.0, 20.0, 5), "C": [100.0, 300.0]}
+    serial = sweep(m, vary, sched, 500.0, start=T_AMB, scheduler="serial", chunk=3)
+    # threads keep the test to a couple of seconds; the model still travels pickled through the scheduler
+    dist = sweep(m, vary, sched, 500.0, start=T_AMB, scheduler="local", n_workers=2, processes=False, chunk=3)
+    assert dist.scheduler == "local cluster" and dist.stats["tasks"] == 4
+    np.testing.assert_array_equal(dist.final, serial.final)
+    np.testing.assert_array_equal(dist.peak, serial.peak)
+    assert dist.variants == serial.variants
+
+
+def test_sweep_refuses_what_it_cannot_vary():
+    m = _model()
+    with pytest.raises(ThermographError, match="cannot vary 'nope'"):
+        sweep(m, {"nope": [1.0]}, Schedule({"T_amb": T_AMB}), 10.0, scheduler="serial")
+    with pytest.raises(ThermographError, match="hA: it is a formula"):
+        sweep(m, {"hA": [1.0]}, Schedule({"T_amb": T_AMB}), 10.0, scheduler="serial")
+    with pytest.raises(ThermographError, match="cannot reach the Dask scheduler"):
+        sweep(m, {"h": [1.0]}, Schedule({"T_amb": T_AMB}), 10.0, scheduler="tcp://127.0.0.1:9",
+              timeout=1.0)
+
+
+def test_sweep_command_writes_one_row_per_variant(tmp_path):
+    import csv
+    import json
+
+    from thermograph.cli import main
+    code = main(["sweep", "demo", "--vary", "h_ambient=5:15:3", "--vary", "UA_radiator=300:600:2", "--serial",
+                 "--cycle", "fixed:2000:30:120", "--out", str(tmp_path), "--quiet"])
+    assert code == 0
+    rows = list(csv.DictReader(open(tmp_path / "sweep.csv")))
+    assert len(rows) == 6 and float(rows[-1]["h_ambient"]) == 15.0 and float(rows[-1]["UA_radiator"]) == 600.0
+    info = json.load(open(tmp_path / "sweep.json"))
+    assert info["scheduler"] == "serial" and info["stats"]["variants"] == 6
+    assert main(["sweep", "demo", "--vary", "h_ambient=5:15", "--serial", "--out", str(tmp_path)]) == 2

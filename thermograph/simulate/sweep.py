@@ -1,0 +1,177 @@
+"""Parameter sweeps fanned out with Dask (``dask.distributed``), or run serially.
+
+A sweep is the grid (Cartesian product) of the values of some base parameters.
+The grid is cut into chunks; each chunk is one vectorised batch
+(:func:`thermograph.simulate.batch.simulate_batch`) and one Dask task. The
+compiled model travels to the workers once (it pickles as its graph, generated
+source and metadata; nothing is recompiled there). ``scheduler``:
+
+- ``None`` or ``"local"``: a ``LocalCluster`` on this machine (started and closed here);
+- an address (``tcp://host:8786``): an existing cluster;
+- ``"serial"``: no Dask; the same chunks in this process, in order.
+
+The chunks and their order are the same in every case, and each chunk is
+computed by the same code, so the serial and distributed results are the same
+numbers (tested bit for bit on a LocalCluster).
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+import time as _time
+from dataclasses import dataclass, field
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from thermograph.errors import ThermographError
+from thermograph.simulate.batch import simulate_batch
+from thermograph.simulate.inputs import Schedule
+
+KELVIN = 273.15
+#: Variants per task: big enough that one vectorised batch amortises the solver's Python per step.
+DEFAULT_CHUNK = 100
+
+_VARY = re.compile(r"^\s*([A-Za-z_]\w*)\s*=\s*([^:]+):([^:]+):([^:]+)\s*$")
+
+
+def parse_vary(spec: str) -> tuple[str, np.ndarray]:
+    """``NAME=START:STOP:COUNT`` -> (name, COUNT evenly spaced values from START to STOP inclusive)."""
+    m = _VARY.match(spec)
+    if not m:
+        raise ThermographError(f"--vary expects NAME=START:STOP:COUNT (e.g. h_ambient=5:20:4), not {spec!r}")
+    name, a, b, c = m.groups()
+    try:
+        start, stop, count = float(a), float(b), int(c)
+    except ValueError:
+        raise ThermographError(f"--vary {spec!r}: START and STOP must be numbers and COUNT a whole number") from None
+    if count < 1:
+        raise ThermographError(f"--vary {spec!r}: COUNT must be at least 1")
+    return name, np.linspace(start, stop, count)
+
+
+def grid(vary: Mapping[str, Sequence[float]]) -> list[dict]:
+    """Every combination of the varied values (the last name varies fastest)."""
+    names = list(vary)
+    return [dict(zip(names, map(float, combo))) for combo in itertools.product(*(vary[n] for n in names))]
+
+
+def _run_chunk(model, variants, schedule, t_end, start, rtol, atol, output_dt):
+    """One task: a batch of variants; returns what the sweep keeps of it (small, to travel back)."""
+    res = simulate_batch(model, variants, schedule, t_end, start, rtol=rtol, atol=atol, output_dt=output_dt)
+    return {"final": res.T[:, :, -1], "max": res.T.max(axis=2), "closure": res.closure_relative,
+            "steps": res.stats["steps"], "wall_s": res.stats["wall_s"]}
+
+
+@dataclass
+class SweepResult:
+    """Per-variant outcomes of a sweep, in grid order.
+
+    Attributes
+    ----------
+    variants
+        Parameter values of each variant.
+    final, peak
+        Final and peak temperature of every state node, shape (variants, states). [K]
+    closure_relative
+        Energy-audit closure of each variant over its throughput. [-]
+    """
+
+    states: tuple
+    variants: list
+    final: np.ndarray
+    peak: np.ndarray
+    closure_relative: np.ndarray
+    scheduler: str
+    stats: dict = field(default_factory=dict)
+
+    def rows(self) -> list[dict]:
+        """One flat record per variant: the varied values, final and peak temperatures [degC], closure."""
+        out = []
+        for b, v in enumerate(self.variants):
+            row = dict(v)
+            row.update({f"T_end:{s}": float(self.final[b, i] - KELVIN) for i, s in enumerate(self.states)})
+            row.update({f"T_max:{s}": float(self.peak[b, i] - KELVIN) for i, s in enumerate(self.states)})
+            row["closure_relative"] = float(self.closure_relative[b])
+            out.append(row)
+        return out
+
+
+def _client(scheduler, n_workers, processes, timeout):
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError:
+        raise ThermographError("distributed sweeps need Dask: pip install 'thermograph[dask]' "
+                               "(or run with scheduler 'serial')") from None
+    if scheduler in (None, "local"):
+        cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=processes,
+                               dashboard_address=None)
+        return Client(cluster), cluster
+    try:
+        return Client(scheduler, timeout=f"{timeout}s"), None
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise ThermographError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+
+
+def sweep(model, vary: Mapping[str, Sequence[float]], schedule: Schedule | None = None, t_end: float | None = None,
+          start="cold", *, scheduler: str | None = None, chunk: int = DEFAULT_CHUNK, n_workers: int = 2,
+          processes: bool = True, rtol: float = 1e-6, atol: float = 1e-6, output_dt: float = 10.0,
+          timeout: float = 10.0) -> SweepResult:
+    """Run every combination of ``vary`` ({base parameter: values}) over ``schedule``.
+
+    Parameters
+    ----------
+    model
+        A compiled model (:func:`thermograph.compile.compile_graph`).
+    vary
+        Base parameter name -> the values it takes; the sweep is their Cartesian product.
+    start
+        ``"cold"`` or a uniform start temperature. [K]
+    scheduler
+        ``None``/``"local"`` (a LocalCluster of ``n_workers`` workers, ``processes`` or threads),
+        a scheduler address, or ``"serial"``.
+    chunk
+        Variants per task (one vectorised batch each).
+    output_dt
+        Sampling of the temperatures the peaks are taken from. [s]
+    timeout
+        How long to try to reach a scheduler given by address. [s]
+    """
+    wall0 = _time.perf_counter()
+    if not vary:
+        raise ThermographError("a sweep needs at least one parameter to vary")
+    for name in vary:
+        if name not in model.parameter_names:
+            raise ThermographError(f"cannot vary {name!r}: not a parameter of {model.graph.name}",
+                                   location=f"parameter {name}")
+        if name not in model.base_parameters:
+            raise ThermographError(f"cannot vary {name}: it is a formula; vary the parameters it is made of",
+                                   location=f"parameter {name}")
+    if chunk < 1:
+        raise ThermographError("chunk must be at least 1 variant")
+    variants = grid(vary)
+    chunks = [variants[i:i + chunk] for i in range(0, len(variants), chunk)]
+    args = (schedule, t_end, start, rtol, atol, output_dt)
+    if scheduler == "serial":
+        parts = [_run_chunk(model, c, *args) for c in chunks]
+        label = "serial"
+    else:
+        client, cluster = _client(scheduler, n_workers, processes, timeout)
+        try:
+            remote = client.scatter(model, broadcast=True)
+            futures = [client.submit(_run_chunk, remote, c, *args, pure=False) for c in chunks]
+            parts = client.gather(futures)
+            label = "local cluster" if cluster is not None else str(scheduler)
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    stats = {"tasks": len(chunks), "variants": len(variants), "wall_s": _time.perf_counter() - wall0,
+             "task_wall_s": [p["wall_s"] for p in parts], "steps": [p["steps"] for p in parts]}
+    return SweepResult(tuple(model.states), variants, np.concatenate([p["final"] for p in parts]),
+                       np.concatenate([p["max"] for p in parts]), np.concatenate([p["closure"] for p in parts]),
+                       label, stats)
+
+
+__all__ = ["sweep", "SweepResult", "grid", "parse_vary"]
