@@ -174,6 +174,45 @@ def cmd_study(args) -> int:
     return 0
 
 
+def cmd_sweep(args) -> int:
+    import csv
+    import json
+    from thermograph.compile import compile_graph
+    from thermograph.simulate.sweep import parse_vary, sweep
+    graph = load_graph(args.workbook)
+    op = graph.metadata.get("operating", {})
+    start = args.start or str(op.get("start", "cold"))
+    model = compile_graph(graph)
+    cycle, sched, T_start = _schedule(model, args.cycle or op.get("cycle", "anedc"), start,
+                                      op.get("ambient_degC", DEFAULT_AMBIENT_DEGC))
+    if T_start == "hot":
+        raise ThermographError("a sweep starts cold or from a temperature in degC (--start), not hot")
+    vary = dict(parse_vary(v) for v in args.vary)
+    scheduler = "serial" if args.serial else args.scheduler
+    if not args.quiet:
+        n = 1
+        for v in vary.values():
+            n *= len(v)
+        print(f"thermograph: sweeping {n} variants of {graph.name} over {cycle.name} "
+              f"({scheduler or 'local Dask cluster'}) ...", file=sys.stderr)
+    res = sweep(model, vary, sched, start=T_start, scheduler=scheduler, n_workers=args.workers)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = res.rows()
+    with open(out / "sweep.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    with open(out / "sweep.json", "w") as fh:
+        json.dump({"engine": graph.name, "cycle": cycle.name, "start": start, "scheduler": res.scheduler,
+                   "vary": {k: v.tolist() for k, v in vary.items()}, "stats": res.stats, "variants": rows}, fh,
+                  indent=1)
+    if not args.quiet:
+        print(f"thermograph: {len(rows)} variants in {res.stats['wall_s']:.1f} s; worst energy closure "
+              f"{res.closure_relative.max():.1e}; outputs in {out}/", file=sys.stderr)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="thermograph", description="Engine thermal and friction models from a graph.")
     p.add_argument("--debug", action="store_true", help="show tracebacks of errors")
@@ -196,6 +235,19 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--out", default="out", help="output folder (default ./out; 'all' writes one folder per study)")
     st.add_argument("--quiet", action="store_true", help="print nothing but the verdicts and errors")
     st.set_defaults(func=cmd_study)
+    sw = sub.add_parser("sweep", help="run every combination of some parameters' values (vectorised batches, "
+                        "fanned out with Dask)")
+    sw.add_argument("workbook", help="engine workbook (.xlsx) or 'viper', 'demo'")
+    sw.add_argument("--vary", action="append", required=True, metavar="NAME=START:STOP:COUNT",
+                    help="a base parameter and its evenly spaced values (repeat for a grid)")
+    sw.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
+    sw.add_argument("--serial", action="store_true", help="no Dask: run the batches one after the other here")
+    sw.add_argument("--workers", type=int, default=2, help="workers of the local cluster (default 2)")
+    sw.add_argument("--cycle", help="as for run (default: the workbook's)")
+    sw.add_argument("--start", help="cold or a start temperature in degC (default: the workbook's)")
+    sw.add_argument("--out", default="out", help="output folder for sweep.csv and sweep.json (default ./out)")
+    sw.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    sw.set_defaults(func=cmd_sweep)
     e = sub.add_parser("equations", help="print node energy balances exactly as compiled")
     e.add_argument("workbook", help="engine workbook (.xlsx) or 'demo'")
     e.add_argument("--node", help="one node (default: all)")
