@@ -14,12 +14,12 @@ from thermograph.studies.oil_heating import heater_run, oil_balance
 from thermograph.studies.runner import StudyContext
 from thermograph.studies.transforms import bearing_terms, piston_terms, with_oil_heater
 
-from study_engines import ETA, LHV
+from study_engines import ETA, LHV, demo_with_fuel
 
 #: Runs on the demo are cut at this time [s]: past the plunge (300-315 s) and long enough for the warm-up
 #: trends; the physics checked below holds at any duration.
 DEMO_T_END = 420.0
-NEEDS_A_COOLER = {"cooler-effectiveness"}
+NEEDS_A_COOLER: set = set()  # the test demo has an oil cooler (study_engines.py)
 
 
 @pytest.fixture(scope="module")
@@ -69,8 +69,9 @@ def test_friction_fuel_slope_is_the_demo_fuels_own(demo_results):
     r = demo_results[1]["friction-fuel"]
     assert r.value("fuel slope") == pytest.approx(1e6 / (ETA * LHV), rel=2e-3)
     (_, w0, f0), (_, w1, f1), (_, w2, f2) = r.table[1]
-    # one-sided differences agree with the central one (fuel is linear in friction work here)
-    assert (f1 - f0) / (w1 - w0) == pytest.approx((f2 - f1) / (w2 - w1), rel=2e-3)
+    # the one-sided differences agree (fuel is linear in friction work here); 1 % because fuel is the trapezoidal
+    # rule on 1 s samples while friction work is the solver's exact integral, and each difference is 5 % of W_f
+    assert (f1 - f0) / (w1 - w0) == pytest.approx((f2 - f1) / (w2 - w1), rel=1e-2)
     # Eq. 6.12 holds exactly for such a fuel: 0.01 (W_f + W_b) with no pumping
     assert r.value("friction saving for 1 % fuel") == pytest.approx(
         r.value("Eq. 6.12 estimate of the saving for 1 % fuel"), rel=5e-3)
@@ -104,10 +105,11 @@ def test_liner_offset_changes_friction_more_on_the_demo(demo_results):
     assert r.value("friction reduction, +10 K on the bearing oil") > 0
 
 
-def test_studies_say_what_the_engine_lacks(demo_fuel):
-    ctx = StudyContext(demo_fuel, t_end=10.0)
+def test_studies_say_what_the_engine_lacks():
+    g = demo_with_fuel()
+    del g.links["oil_cooler"]
     with pytest.raises(GraphError, match="no oil cooler"):
-        run_study("cooler-effectiveness", demo_fuel, ctx=ctx)
+        run_study("cooler-effectiveness", g, ctx=StudyContext(g, t_end=10.0))
     with pytest.raises(ThermographError, match="defines no 'fuel' signal"):
         run_study("hot-vs-cold", demo_engine())
     with pytest.raises(ThermographError, match="unknown study 'warp-drive'"):
