@@ -168,9 +168,15 @@ def cmd_study(args) -> int:
     from thermograph.studies.registry import run_study
     graph = load_graph(args.workbook)
     say = None if args.quiet else (lambda text: print(f"thermograph: study run: {text}", file=sys.stderr))
+    import time
+    t0 = time.perf_counter()
     results = run_study(args.name, graph, Path(args.out), progress=say)
-    for r in results if isinstance(results, list) else [results]:
+    results = results if isinstance(results, list) else [results]
+    for r in results:
         print(f"{r.name}: {r.verdict}")
+    if not args.quiet:
+        print(f"thermograph: {len(results)} {'study' if len(results) == 1 else 'studies'} in "
+              f"{time.perf_counter() - t0:.0f} s; outputs in {args.out}/", file=sys.stderr)
     return 0
 
 
