@@ -162,10 +162,11 @@ def study(ctx, powers=POWERS) -> StudyResult:
              "retained": xy_lines({"standard mist": (np.array(powers[1:]), ret_s[1:]),
                                    "mist decoupled": (np.array(powers[1:]), ret_d[1:])},
                                   "heater power [W]", "retained in the oil [%]",
-                                  "share of the added heat retained in the oil (Fig. 6.23)", markers=True),
+                                  "share of the added heat retained in the oil at the end of the cycle",
+                                  markers=True, from_zero=True),
              "retained_over_time": time_lines(std[0].time, {"standard mist": share_t, "mist decoupled": share_t_d},
                                               "retained in the oil [%]",
-                                              f"share of the heat of {powers[k_plot]:g} W still in the oil"),
+                                              f"share of the heat of {powers[k_plot]:g} W still in the oil (Fig. 6.23)"),
              "sump_oil": time_lines(std[0].time, {"0 W": std[0].series(sump) - KELVIN,
                                                   f"{powers[i_plot]:g} W": std[i_plot].series(sump) - KELVIN,
                                                   f"{powers[i_plot]:g} W, mist decoupled":

@@ -31,7 +31,7 @@ def cumulative_lines(t, series: dict, ylabel: str, title: str = "", extra: dict 
 
 
 def xy_lines(lines: dict, xlabel: str, ylabel: str, title: str = "", markers: bool = False,
-             hline: float | None = None) -> str:
+             hline: float | None = None, from_zero: bool = False) -> str:
     """Lines of {label: (x, y)}."""
     with mpl.rc_context(rp.RC):
         fig = rp.figure()
@@ -44,6 +44,8 @@ def xy_lines(lines: dict, xlabel: str, ylabel: str, title: str = "", markers: bo
             ax.axhline(hline, color="#777777", lw=0.8, ls="--")
         ax.set_xlabel(xlabel)
         ax.set_ylabel(ylabel)
+        if from_zero:
+            ax.set_ylim(bottom=0)
         if title:
             ax.set_title(title)
         ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=8)
