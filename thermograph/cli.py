@@ -49,10 +49,18 @@ def load_graph(source: str):
                            location=source)
 
 
-def _schedule(model, cycle_spec: str, start: str, ambient_degC: float = DEFAULT_AMBIENT_DEGC):
+def _schedule(model, cycle_spec: str, start: str, ambient_degC: float = DEFAULT_AMBIENT_DEGC,
+              cycle_cell: str | None = None):
     from thermograph.engine.cycles import get_cycle
     from thermograph.simulate import Schedule
-    cycle = get_cycle(cycle_spec)
+    from thermograph.simulate.results import T_MAX, T_MIN
+    try:
+        cycle = get_cycle(cycle_spec)
+    except ThermographError as exc:
+        if cycle_cell is None:  # --cycle: the message names the cycle
+            raise
+        raise ThermographError(exc.message, location=f"{cycle_cell} ({exc.location})" if exc.location
+                               else cycle_cell) from None
     sched = Schedule.from_cycle(cycle)
     if start in ("cold", "hot"):
         T_start, T_amb = start, float(ambient_degC) + KELVIN
@@ -62,6 +70,9 @@ def _schedule(model, cycle_spec: str, start: str, ambient_degC: float = DEFAULT_
         except ValueError:
             raise ThermographError(f"--start must be cold, hot or a temperature in degC, not {start!r}") from None
         T_start = T_amb
+    if not T_MIN <= T_amb <= T_MAX:  # the run would break the physical bounds at t = 0
+        raise ThermographError(f"the start or ambient temperature {T_amb - KELVIN:g} degC lies outside the physical "
+                               f"bounds of a run, {T_MIN - KELVIN:g} to {T_MAX - KELVIN:g} degC")
     if "T_amb" in model.inputs and "T_amb" not in sched.signals:
         sched.signals["T_amb"] = T_amb
     return cycle, sched, T_start
@@ -90,7 +101,8 @@ def cmd_run(args) -> int:
     cycle_spec = args.cycle or op.get("cycle", "anedc")
     start = args.start or str(op.get("start", "cold"))
     model = compile_graph(graph)
-    cycle, sched, T_start = _schedule(model, cycle_spec, start, op.get("ambient_degC", DEFAULT_AMBIENT_DEGC))
+    cycle, sched, T_start = _schedule(model, cycle_spec, start, op.get("ambient_degC", DEFAULT_AMBIENT_DEGC),
+                                      cycle_cell=None if args.cycle else _CELLS.get("operating cycle"))
     if not args.quiet:
         print(f"thermograph: {graph.name}: {model.n} states, {len(model.algebraic_nodes)} algebraic nodes "
               f"({'cached' if model.info.cached else 'compiled'} in {model.info.seconds:.2f} s); "

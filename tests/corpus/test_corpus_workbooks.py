@@ -123,6 +123,13 @@ CASES = [
     ("link to itself", cell("Links", 2, 3, "m1"), r"^Links!A2: link r1 connects node m1 to itself"),
     ("displacement not a parameter", cell("Operating", 3, 1, "V_swept"), r"^Operating!B3: displacement must name a "
                                                                           r"parameter"),
+    # --- the Operating sheet the command line runs by
+    ("start that is not a start", add_row("Operating", "start", "warm"), r"^Operating!B4: expected cold, hot or a "
+                                                                          r"start temperature in degC, found 'warm'"),
+    ("ambient that is not a number", add_row("Operating", "ambient_degC", "25 degC"),
+     r"^Operating!B4: expected the ambient temperature in degC \(a number\), found '25 degC'"),
+    ("hot-start point malformed", add_row("Operating", "hot_start", "2000 rpm, 30 Nm"),
+     r"^Operating!B4: expected the hot-start point as fixed:RPM:NM"),
     ("unknown material", cell("Nodes", 3, 2, "unobtainium"), r"^Nodes!C3: 2 problems .*\n  - Nodes!C3: unknown "
                                                              r"material 'unobtainium'; expected a row of Materials "
                                                              r"\(steel\)"),
@@ -154,3 +161,19 @@ def test_debug_shows_the_traceback(tmp_path):
     from thermograph.errors import WorkbookError
     with pytest.raises(WorkbookError, match=r"^Nodes!B2: expected one of"):
         main(["--debug", "equations", str(workbook(tmp_path, cell("Nodes", 2, 1, "metal")))])
+
+
+def test_an_unknown_cycle_in_the_workbook_names_its_cell(tmp_path, capsys):
+    path = workbook(tmp_path, add_row("Operating", "cycle", "nedc2"))
+    code, err = run_cli(["run", str(path), "--out", str(tmp_path / "out"), "--quiet"], capsys)
+    assert_user_error(code, err, r"^Operating!B4 \(cycle 'nedc2'\): unknown cycle; known cycles are nedc")
+    # the same name given as --cycle is the user's argument, not a cell
+    code, err = run_cli(["run", str(path), "--cycle", "nedc2", "--out", str(tmp_path / "out"), "--quiet"], capsys)
+    assert_user_error(code, err, r"^cycle 'nedc2': unknown cycle")
+
+
+def test_a_start_below_the_physical_bounds_is_refused(tmp_path, capsys):
+    # -400 degC is below absolute zero; the guard's lower bound is 150 K = -123.15 degC
+    code, err = run_cli(["run", str(workbook(tmp_path)), "--start", "-400", "--out", str(tmp_path / "out")], capsys)
+    assert_user_error(code, err, r"^the start or ambient temperature -400 degC lies outside the physical bounds of a "
+                                 r"run, -123.15 to 1226.85 degC")

@@ -9,6 +9,7 @@ writes a graph back (read -> write -> read gives the same fingerprint).
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import tempfile
@@ -319,6 +320,8 @@ class _Reader:
             k = self.name(row, "key", "key")
             if k is not None:
                 op[k] = row["value"][0]
+                self.cells[f"operating {k}"] = row["value"][1]
+        self._check_operating(op)
         params, oil_params, oil_name = [], [], None
         for row in rows("Parameters"):
             n = declare(row, "name", "parameter", "parameter")
@@ -547,6 +550,29 @@ class _Reader:
             P.raise_if_any()
         g.metadata["cells"] = dict(self.cells)
         return g
+
+    def _check_operating(self, op: dict):
+        """The Operating values the command line uses: start, ambient_degC, hot_start (cycle names are the
+        engine layer's; the command line names this sheet's cell when one is unknown)."""
+        def number(v) -> bool:
+            if isinstance(v, bool):
+                return False
+            try:
+                return math.isfinite(float(v))
+            except (TypeError, ValueError):
+                return False
+        where = lambda k: self.cells[f"operating {k}"]  # noqa: E731
+        if "ambient_degC" in op and not number(op["ambient_degC"]):
+            self.problems.add(where("ambient_degC"), f"expected the ambient temperature in degC (a number), "
+                                                     f"found {op['ambient_degC']!r}")
+        if "start" in op and str(op["start"]) not in ("cold", "hot") and not number(op["start"]):
+            self.problems.add(where("start"), f"expected cold, hot or a start temperature in degC, "
+                                              f"found {op['start']!r}")
+        if "hot_start" in op:
+            parts = str(op["hot_start"]).split(":")
+            if len(parts) != 3 or parts[0] != "fixed" or not all(number(x) for x in parts[1:]):
+                self.problems.add(where("hot_start"), f"expected the hot-start point as fixed:RPM:NM (e.g. "
+                                                      f"fixed:2000:30), found {op['hot_start']!r}")
 
     def _op_cell(self, sheets, key):
         for row in sheets["Operating"].rows:
