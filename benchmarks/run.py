@@ -1,14 +1,24 @@
 """Benchmarks of thermograph: one command, a printed table and a JSON file.
 
-    python benchmarks/run.py [--quick] [--json benchmarks/results.json]
+    python benchmarks/run.py [--quick] [--repeat 3] [--only CASE ...] [--json benchmarks/results.json]
 
-Measures (medians of ``--repeat`` runs where cheap): compile time of the VIPER engine cold (empty cache)
-and warm (cached), wall time of one aNEDC from a cold start and of a 1500 s fixed-speed warm-up, and how
-the cost grows with the number of states on synthetic conduction networks. Peak memory is the resident
-set's high-water mark of a child process per case (``resource.getrusage``), so cases do not share it.
+Cases (medians of ``--repeat`` runs where cheap):
 
-Not measured yet (issue 8): the hand-written NumPy reference, batches of variants, the multi-cylinder
-model; they are listed in the table as "not built".
+- compile of the VIPER engine, cold (empty cache) and warm (cached);
+- one aNEDC from a cold start, and a 1500 s fixed-speed warm-up (2000 rev/min, 30 N m), with the
+  cost of one right-hand-side evaluation;
+- the hand-written NumPy reference (``reference_numpy.py``) on both: temperatures against
+  thermograph's, and the ratio thermograph / reference per evaluation and per cycle;
+- batches of N = 1, 10, 100, 1000 VIPER variants (h_ambient and eps_cooler varied +-20 %)
+  over the aNEDC in one vectorised system (``thermograph.simulate.batch``);
+- the multi-cylinder VIPER and synthetic conduction networks of 100, 500 and 2000 states:
+  cost per evaluation against the number of states.
+
+Every case runs in a fresh process; its peak memory is that process's resident high-water mark
+(``resource.getrusage``). BLAS runs single-threaded in the children (``OPENBLAS_NUM_THREADS=1``):
+on this shared 2-core machine, OpenBLAS threads spinning against other work made the batch's small
+matrix-vector products 5x slower (29.8 s against 5.6 s for 100 variants over 150 s, 2026-12-13).
+The load average is recorded before and after, because other work shares the cores.
 """
 
 from __future__ import annotations
@@ -22,6 +32,7 @@ import sys
 import tempfile
 import time
 
+HERE = os.path.dirname(os.path.abspath(__file__))
 CASES = {}
 
 
@@ -30,9 +41,30 @@ def case(fn):
     return fn
 
 
-def _viper():
+def _viper(cylinders="single"):
     from thermograph.engine.viper import viper_engine
-    return viper_engine()
+    return viper_engine(cylinders=cylinders)
+
+
+def _schedule(spec):
+    from thermograph.engine.cycles import get_cycle
+    from thermograph.simulate import Schedule
+    sched = Schedule.from_cycle(get_cycle(spec))
+    sched.signals["T_amb"] = 298.15
+    return sched
+
+
+def _rhs_us(m, n=300):
+    import numpy as np
+    z = np.concatenate([np.full(m.n, 330.0), np.zeros(m.q)])
+    u, s = m.input_nominal, m.switch_initial
+    best = float("inf")
+    for _ in range(5):
+        t = time.perf_counter()
+        for _ in range(n):
+            m.rhs(0.0, z, u, s)
+        best = min(best, (time.perf_counter() - t) / n)
+    return 1e6 * best
 
 
 @case
@@ -41,7 +73,8 @@ def compile_viper_cold(repeat):
     g = _viper()
     t = time.perf_counter()
     m = compile_graph(g, use_cache=False)
-    return {"seconds": time.perf_counter() - t, "states": m.n, "algebraic": m.m, "integrals": m.q}
+    return {"seconds": time.perf_counter() - t, "states": m.n, "algebraic": m.m, "integrals": m.q,
+            **{f"{k}_s": v for k, v in m.info.timings.items() if k != "size_ops"}}
 
 
 @case
@@ -60,18 +93,17 @@ def compile_viper_warm(repeat):
 
 def _run_cycle(spec, repeat):
     from thermograph.compile import compile_graph
-    from thermograph.engine.cycles import get_cycle
-    from thermograph.simulate import Schedule, simulate
+    from thermograph.simulate import simulate
     m = compile_graph(_viper())
-    sched = Schedule.from_cycle(get_cycle(spec))
-    sched.signals["T_amb"] = 298.15
+    sched = _schedule(spec)
     times, nfev = [], 0
     for _ in range(repeat):
         t = time.perf_counter()
         r = simulate(m, sched, start=298.15)
         times.append(time.perf_counter() - t)
         nfev = r.stats.nfev
-    return {"seconds": statistics.median(times), "nfev": nfev, "closure": r.audit.closure_relative}
+    return {"seconds": statistics.median(times), "nfev": nfev, "njev": r.stats.njev,
+            "closure": r.audit.closure_relative, "rhs_us": _rhs_us(m)}
 
 
 @case
@@ -82,6 +114,76 @@ def anedc_viper(repeat):
 @case
 def warmup_1500s_viper(repeat):
     return _run_cycle("fixed:2000:30:1500", repeat)
+
+
+@case
+def reference_warmup(repeat):
+    sys.path.insert(0, HERE)
+    import reference_numpy
+    return reference_numpy.check("fixed:2000:30:1500", quiet=True)
+
+
+@case
+def reference_anedc(repeat):
+    sys.path.insert(0, HERE)
+    import reference_numpy
+    return reference_numpy.check("anedc", quiet=True)
+
+
+def _batch(B, repeat, tolerance="rms"):
+    import numpy as np
+    from thermograph.compile import compile_graph
+    from thermograph.simulate.batch import simulate_batch
+    m = compile_graph(_viper())
+    rng = np.random.default_rng(0)
+    vals = {"h_ambient": m.parameter("h_ambient") * rng.uniform(0.8, 1.2, B),
+            "eps_cooler": m.parameter("eps_cooler") * rng.uniform(0.8, 1.2, B)}
+    t = time.perf_counter()
+    res = simulate_batch(m, vals, _schedule("anedc"), start=298.15, tolerance=tolerance)
+    wall = time.perf_counter() - t
+    return {"seconds": wall, "per_variant_s": wall / B, "steps": res.stats["steps"], "nfev": res.stats["nfev"],
+            "njev": res.stats["njev"], "nlu": res.stats["nlu"], "closure_max": float(res.closure_relative.max()),
+            "tolerance": tolerance}
+
+
+@case
+def batch_1(repeat):
+    return _batch(1, repeat)
+
+
+@case
+def batch_10(repeat):
+    return _batch(10, repeat)
+
+
+@case
+def batch_100(repeat):
+    return _batch(100, repeat)
+
+
+@case
+def batch_100_each(repeat):
+    return _batch(100, repeat, "each")
+
+
+@case
+def batch_1000(repeat):
+    return _batch(1000, repeat)
+
+
+@case
+def multi_cylinder(repeat):
+    from thermograph.compile import compile_graph
+    from thermograph.simulate import simulate
+    g = _viper("multi")
+    t = time.perf_counter()
+    m = compile_graph(g, use_cache=False)
+    tc = time.perf_counter() - t
+    t = time.perf_counter()
+    r = simulate(m, _schedule("anedc"), start=298.15)
+    run = time.perf_counter() - t
+    return {"seconds": run, "compile_s": tc, "states": m.n, "nfev": r.stats.nfev, "rhs_us": _rhs_us(m),
+            "per_eval_us": 1e6 * run / max(r.stats.nfev, 1)}
 
 
 def _grid(n):
@@ -118,7 +220,8 @@ def _synthetic(n, repeat):
         times.append(time.perf_counter() - t)
         steps = r.stats.nfev
     run = statistics.median(times)
-    return {"seconds": run, "compile_s": tc, "nfev": steps, "per_eval_us": 1e6 * run / max(steps, 1)}
+    return {"seconds": run, "compile_s": tc, "states": m.n, "integrals": m.q, "nfev": steps, "njev": r.stats.njev,
+            "per_eval_us": 1e6 * run / max(steps, 1), "rhs_us": _rhs_us(m, 50)}
 
 
 @case
@@ -136,15 +239,15 @@ def synthetic_2000(repeat):
     return _synthetic(2000, repeat)
 
 
-NOT_BUILT = ("numpy_reference_ratio", "batch_1_10_100_1000", "multi_cylinder")
+SLOW = ("synthetic_2000", "batch_1000", "batch_100_each", "multi_cylinder")
 
 
 def _child(name, repeat, cache):
     """Run one case in a fresh process; returns its dict with peak RSS [MiB]."""
     code = ("import json, resource, sys; sys.path.insert(0, %r); import run as b; "
             "out = b.CASES[%r](%d); out['peak_MiB'] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024; "
-            "print('RESULT' + json.dumps(out))") % (os.path.dirname(os.path.abspath(__file__)), name, repeat)
-    env = dict(os.environ, THERMOGRAPH_CACHE=cache)
+            "print('RESULT' + json.dumps(out))") % (HERE, name, repeat)
+    env = dict(os.environ, THERMOGRAPH_CACHE=cache, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     for line in p.stdout.splitlines():
         if line.startswith("RESULT"):
@@ -154,21 +257,24 @@ def _child(name, repeat, cache):
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--quick", action="store_true", help="skip the 2000-state network")
+    ap.add_argument("--quick", action="store_true", help="skip the slow cases (" + ", ".join(SLOW) + ")")
     ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--json", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "results.json"))
+    ap.add_argument("--only", nargs="*", help="run only these cases")
+    ap.add_argument("--json", default=os.path.join(HERE, "results.json"))
     args = ap.parse_args(argv)
-    names = [n for n in CASES if not (args.quick and n == "synthetic_2000")]
+    names = [n for n in CASES if not (args.quick and n in SLOW) and (not args.only or n in args.only)]
     results = {}
+    load0 = os.getloadavg()
     with tempfile.TemporaryDirectory() as cache:  # cold compile means an empty cache, shared by the warm cases
         for name in names:
             results[name] = _child(name, args.repeat, cache)
             print(f"{name:24s} " + "  ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
                                                for k, v in results[name].items()), flush=True)
-    for name in NOT_BUILT:
-        print(f"{name:24s} not built")
+    load1 = os.getloadavg()
+    print(f"load average (1, 5, 15 min) before {load0}, after {load1}")
     with open(args.json, "w") as fh:
-        json.dump({"results": results, "not_built": list(NOT_BUILT)}, fh, indent=2)
+        json.dump({"results": results, "loadavg_before": load0, "loadavg_after": load1, "repeat": args.repeat,
+                   "date_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime())}, fh, indent=2)
     return 0
 
 

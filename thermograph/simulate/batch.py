@@ -211,6 +211,7 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
     B, n, q = len(variants), model.n, model.q
     P = parameter_matrix(model, variants)
     K = model.constants(P)
+    K_arr = np.array([np.broadcast_to(k, (B,)) for k in K]).reshape(len(K), B)
     names, nominal = model.inputs, model.input_nominal
     s0 = np.asarray(model.switch_initial, dtype=float)
     u0 = schedule.matrix(names, nominal, 0.0)
@@ -254,7 +255,7 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
         Xp = np.repeat(X[:, :, None], n_col + 1, axis=2)
         Xp[np.arange(n), :, colour] += h
         Pp = np.repeat(P[:, :, None], n_col + 1, axis=2).reshape(P.shape[0], -1)
-        Kp = [np.repeat(np.broadcast_to(k, (B,))[:, None], n_col + 1, axis=1).ravel() for k in K]
+        Kp = np.repeat(K_arr[:, :, None], n_col + 1, axis=2).reshape(len(K_arr), -1)
         F = model.rhs(t, Xp.reshape(n, -1), u, s0, Pp, Kp).reshape(n + q, B, n_col + 1)
         D = (F[:, :, colour] - F[:, :, n_col:]) / h.T[None, :, :]  # (n+q, B, n): column j of variant b
         Jxx = np.zeros((B, n, n))
