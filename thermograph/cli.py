@@ -108,6 +108,8 @@ def cmd_run(args) -> int:
               f"({'cached' if model.info.cached else 'compiled'} in {model.info.seconds:.2f} s); "
               f"running {cycle.name} from {start} ...", file=sys.stderr)
     out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise ThermographError("--out names a file; it must be a folder (created if missing)", location=str(out))
     out.mkdir(parents=True, exist_ok=True)
     from thermograph.errors import SimulationError
     hot = None
@@ -172,6 +174,8 @@ def cmd_diagnose(args) -> int:
 
 def cmd_new(args) -> int:
     from thermograph.sheets.template import new_workbook
+    if not Path(args.path).resolve().parent.is_dir():
+        raise ThermographError("no such folder to write the workbook into", location=str(Path(args.path).parent))
     print(f"wrote {new_workbook(args.path, force=args.force)}")
     return 0
 
@@ -309,6 +313,12 @@ def main(argv=None) -> int:
         if args.debug:
             raise
         print(f"thermograph: error: {_with_cell(exc)}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # a file or folder that cannot be read or written: the user's to fix, not a bug
+        if args.debug:
+            raise
+        where = exc.filename if exc.filename is not None else ""
+        print(f"thermograph: error: {where}{': ' if where else ''}{exc.strerror or exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("thermograph: interrupted", file=sys.stderr)

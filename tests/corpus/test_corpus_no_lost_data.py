@@ -225,3 +225,23 @@ def test_the_patched_workbook_never_overwrites(tmp_path, run):
     with pytest.raises(ThermographError, match=r"the patched workbook would overwrite the input"):
         _patched_path(str(src), out, 2)
     assert src.read_bytes() == OLD
+
+
+def test_outputs_the_file_system_refuses_are_user_errors(tmp_path, capsys):
+    a_file = tmp_path / "afile"
+    a_file.write_bytes(OLD)
+    code, err = run_cli(["run", str(workbook(tmp_path)), "--cycle", CYCLE, "--out", str(a_file), "--quiet"], capsys)
+    assert_user_error(code, err, r"afile: --out names a file; it must be a folder")
+    assert a_file.read_bytes() == OLD
+    code, err = run_cli(["new", str(tmp_path / "nodir" / "x.xlsx")], capsys)
+    assert_user_error(code, err, r"nodir: no such folder to write the workbook into")
+
+
+def test_any_os_error_is_a_message_not_a_traceback(tmp_path, capsys, monkeypatch):
+    import thermograph.sheets.template as template
+
+    def disk_full(path, force=False):
+        raise OSError(28, "No space left on device", str(path))
+    monkeypatch.setattr(template, "new_workbook", disk_full)
+    code, err = run_cli(["new", str(tmp_path / "x.xlsx")], capsys)
+    assert_user_error(code, err, r"x.xlsx: No space left on device$")
