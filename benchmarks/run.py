@@ -130,7 +130,7 @@ def reference_anedc(repeat):
     return reference_numpy.check("anedc", quiet=True)
 
 
-def _batch(B, repeat, tolerance="rms"):
+def _batch(B, repeat, tolerance="rms", audit=True):
     import numpy as np
     from thermograph.compile import compile_graph
     from thermograph.simulate.batch import simulate_batch
@@ -139,11 +139,11 @@ def _batch(B, repeat, tolerance="rms"):
     vals = {"h_ambient": m.parameter("h_ambient") * rng.uniform(0.8, 1.2, B),
             "eps_cooler": m.parameter("eps_cooler") * rng.uniform(0.8, 1.2, B)}
     t = time.perf_counter()
-    res = simulate_batch(m, vals, _schedule("anedc"), start=298.15, tolerance=tolerance)
+    res = simulate_batch(m, vals, _schedule("anedc"), start=298.15, tolerance=tolerance, audit=audit)
     wall = time.perf_counter() - t
     return {"seconds": wall, "per_variant_s": wall / B, "steps": res.stats["steps"], "nfev": res.stats["nfev"],
             "njev": res.stats["njev"], "nlu": res.stats["nlu"], "closure_max": float(res.closure_relative.max()),
-            "tolerance": tolerance}
+            "tolerance": tolerance, "audit": audit}
 
 
 @case
@@ -169,6 +169,11 @@ def batch_100_each(repeat):
 @case
 def batch_1000(repeat):
     return _batch(1000, repeat)
+
+
+@case
+def batch_1000_noaudit(repeat):
+    return _batch(1000, repeat, audit=False)
 
 
 @case
@@ -239,7 +244,7 @@ def synthetic_2000(repeat):
     return _synthetic(2000, repeat)
 
 
-SLOW = ("synthetic_2000", "batch_1000", "batch_100_each", "multi_cylinder")
+SLOW = ("synthetic_2000", "batch_1000", "batch_1000_noaudit", "batch_100_each", "multi_cylinder")
 
 
 def _child(name, repeat, cache):

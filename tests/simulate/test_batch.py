@@ -92,6 +92,12 @@ def test_rms_tolerance_and_each_agree_within_tolerance():
     np.testing.assert_allclose(each.T, rms.T, atol=1e-3)
     # dividing the tolerances by sqrt(B) asks for more steps, never fewer
     assert each.stats["steps"] >= rms.stats["steps"]
+    # without the energy integrals the temperatures stay within tolerance and there is no audit
+    bare = simulate_batch(m, vals, sched, 600.0, start=T_AMB, rtol=1e-7, atol=1e-7, output_dt=20.0, audit=False)
+    np.testing.assert_allclose(bare.T, each.T, atol=1e-3)
+    assert bare.E.shape[1] == 0 and np.all(np.isnan(bare.closure_relative))
+    with pytest.raises(ThermographError, match="without energy integrals"):
+        bare.result(0)
 
 
 def test_parameter_matrix_equals_with_parameters():

@@ -132,6 +132,8 @@ class BatchResult:
         """Variant ``b`` as an ordinary :class:`~thermograph.simulate.results.Result` (observables, audit, CSV)."""
         from thermograph.simulate.audit import make_audit
         from thermograph.simulate.results import Result, SolverStats
+        if self.E.shape[1] != self.model.q:
+            raise ThermographError("this batch ran without energy integrals (audit=False): no Result with an audit")
         m = self.model.with_parameters(**self.values[b])
         U = self.schedule.matrix(m.inputs, m.input_nominal, self.time)
         S = np.repeat(m.switch_initial[:, None], len(self.time), axis=1)
@@ -176,7 +178,7 @@ def parameter_matrix(model, variants: Sequence[Mapping[str, float]]) -> np.ndarr
 
 def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float | None = None, start="cold", *,
                    rtol: float = 1e-6, atol: float = 1e-6, output_dt: float = 1.0,
-                   tolerance: str = "each") -> BatchResult:
+                   tolerance: str = "each", audit: bool = True) -> BatchResult:
     """Integrate ``B`` parameter variants of ``model`` together over ``schedule``.
 
     Parameters
@@ -196,6 +198,10 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
     tolerance
         ``"each"``: every variant's error norm within rtol/atol; ``"rms"``: the tolerances apply to the
         root mean square over all variants (see the module docstring).
+    audit
+        Carry the energy integrals (and give every variant its audit closure). Without them the
+        stacked system has n instead of n + q components per variant (VIPER: 30 instead of 135),
+        which makes the solver's own vector work about four times smaller.
     """
     wall0 = _time.perf_counter()
     if model.events:
@@ -208,7 +214,8 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
     if not t_end > 0:
         raise ThermographError("the run needs a positive duration: give t_end or a schedule with a duration")
     variants = _variant_values(model, values)
-    B, n, q = len(variants), model.n, model.q
+    B, n, q_model = len(variants), model.n, model.q
+    q = q_model if audit else 0
     P = parameter_matrix(model, variants)
     K = model.constants(P)
     K_arr = np.array([np.broadcast_to(k, (B,)) for k in K]).reshape(len(K), B)
@@ -234,12 +241,14 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
     colour, n_col, rows, cols = model._colouring()
     rows_x, cols_x = rows[rows < n], cols[rows < n]
     rows_q, cols_q = rows[rows >= n] - n, cols[rows >= n]
+    if not audit:
+        rows_q, cols_q = rows_q[:0], cols_q[:0]
     linalg = _BlockLU(n, q, B, rows_q, cols_q, stats)
 
     def fun(t, z):
         u = schedule.matrix(names, nominal, t)
         Z = z.reshape(B, n + q).T
-        d = model.rhs(t, Z, u, s0, P, K)
+        d = model.rhs(t, Z, u, s0, P, K)[: n + q]
         if not np.all(np.isfinite(d)):
             bad = np.flatnonzero(~np.all(np.isfinite(d), axis=0))
             raise SimulationError(f"non-finite temperature derivatives in variant(s) {bad[:10].tolist()} "
@@ -256,7 +265,7 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
         Xp[np.arange(n), :, colour] += h
         Pp = np.repeat(P[:, :, None], n_col + 1, axis=2).reshape(P.shape[0], -1)
         Kp = np.repeat(K_arr[:, :, None], n_col + 1, axis=2).reshape(len(K_arr), -1)
-        F = model.rhs(t, Xp.reshape(n, -1), u, s0, Pp, Kp).reshape(n + q, B, n_col + 1)
+        F = model.rhs(t, Xp.reshape(n, -1), u, s0, Pp, Kp).reshape(n + q_model, B, n_col + 1)
         D = (F[:, :, colour] - F[:, :, n_col:]) / h.T[None, :, :]  # (n+q, B, n): column j of variant b
         Jxx = np.zeros((B, n, n))
         Jxx[:, rows_x, cols_x] = D[rows_x, :, cols_x].T
@@ -295,7 +304,7 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
         t0, z = float(t1), solver.y.copy()
     Z = np.concatenate(Zs, axis=1).reshape(B, n + q, -1)
     T, E = Z[:, :n], Z[:, n:]
-    closure = _closure(model, P, T, E, u0, s0)
+    closure = _closure(model, P, T, E, u0, s0) if audit else np.full(B, np.nan)
     stats["wall_s"] = _time.perf_counter() - wall0
     return BatchResult(model, t_out, T, E, variants, closure, schedule, stats)
 
