@@ -198,6 +198,7 @@ def cmd_study(args) -> int:
 
 def cmd_sweep(args) -> int:
     import csv
+    import io
     import json
     from thermograph.compile import compile_graph
     from thermograph.simulate.sweep import parse_vary, sweep
@@ -218,21 +219,31 @@ def cmd_sweep(args) -> int:
         print(f"thermograph: sweeping {n} variants of {graph.name} over {cycle.name} "
               f"({scheduler or 'local Dask cluster'}) ...", file=sys.stderr)
     res = sweep(model, vary, sched, start=T_start, scheduler=scheduler, n_workers=args.workers)
+    from thermograph.report.files import atomic_write_text, staged_outputs
+    from thermograph.simulate.guard import enforce_variants
+    problems = enforce_variants(res.closure_relative, res.peak, res.final, res.states, res.variants)
     out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise ThermographError("--out names a file; it must be a folder (created if missing)", location=str(out))
     out.mkdir(parents=True, exist_ok=True)
     rows = res.rows()
-    with open(out / "sweep.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
-    with open(out / "sweep.json", "w") as fh:
-        json.dump({"engine": graph.name, "cycle": cycle.name, "start": start, "scheduler": res.scheduler,
-                   "vary": {k: v.tolist() for k, v in vary.items()}, "stats": res.stats, "variants": rows}, fh,
-                  indent=1)
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
+    w.writeheader()
+    w.writerows(rows)
+    doc = {"engine": graph.name, "cycle": cycle.name, "start": start, "scheduler": res.scheduler,
+           "vary": {k: v.tolist() for k, v in vary.items()}, "stats": res.stats,
+           "guard": {"ok": not problems, "problems": problems}, "variants": rows}
+    with staged_outputs(out) as stage:  # both files or (Ctrl-C, error) the previous sweep's
+        atomic_write_text(stage("sweep.csv"), buf.getvalue())
+        atomic_write_text(stage("sweep.json"), json.dumps(doc, indent=1, default=float))
+    if not args.quiet:
+        for problem in problems:
+            print(f"thermograph: {problem}", file=sys.stderr)
     if not args.quiet:
         print(f"thermograph: {len(rows)} variants in {res.stats['wall_s']:.1f} s; worst energy closure "
               f"{res.closure_relative.max():.1e}; outputs in {out}/", file=sys.stderr)
-    return 0
+    return 1 if problems else 0
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -104,3 +104,41 @@ def test_strict_mode_trips_on_a_negative_mass_flow():
 
 def test_a_nan_closure_does_not_close():
     assert not guard.GuardReport(float("nan")).closes
+
+
+def test_the_batch_guard_names_the_failing_variants():
+    # two variants of 3 nodes: the first closes and stays in bounds, the second leaks and its node b peaks at 1600 K
+    states = ("a", "b", "c")
+    peak = np.array([[400.0, 500.0, 300.0], [400.0, 1600.0, 300.0]])
+    final = np.array([[350.0, 450.0, 300.0], [350.0, 1400.0, 300.0]])
+    problems = guard.check_variants(np.array([1e-9, 2e-3]), peak, final, states, [{"h": 5.0}, {"h": 10.0}])
+    assert problems == ["h = 10: the energy audit does not close (0.002 of the throughput)",
+                        "h = 10: node b leaves 150.0-1500.0 K (peak 1600.0 K, final 1400.0 K)"]
+    with pytest.raises(SimulationError, match=r"^2 problem\(s\) of the conservation guard \(THERMOGRAPH_STRICT=1\): "
+                                              r"h = 10: the energy audit does not close"):
+        guard.enforce_variants(np.array([1e-9, 2e-3]), peak, final, states, [{"h": 5.0}, {"h": 10.0}])
+    # a variant run without its audit (NaN closure) does not pass either
+    assert guard.check_variants(np.array([np.nan]), peak[:1], final[:1], states, [{}]) == [
+        "variant 0: the energy audit does not close (nan of the throughput)"]
+
+
+def test_a_sweep_is_guarded_and_writes_its_files_atomically(tmp_path, capsys, monkeypatch):
+    from corpus_builders import run_cli, workbook
+    out = tmp_path / "out"
+    argv = ["sweep", str(workbook(tmp_path)), "--vary", "C_m=500:1000:2", "--serial", "--cycle", "fixed:1500:40:60",
+            "--start", "20", "--out", str(out), "--quiet"]
+    assert run_cli(argv, capsys)[0] == 0
+    doc = json.loads((out / "sweep.json").read_text())
+    assert doc["guard"] == {"ok": True, "problems": []} and len(doc["variants"]) == 2
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    assert sorted(before) == ["sweep.csv", "sweep.json"]
+    import thermograph.report.files as files
+    real = files.atomic_write_text
+
+    def ctrl_c_on_json(path, text):
+        if "sweep.staged.json" in str(path):
+            raise KeyboardInterrupt
+        return real(path, text)
+    monkeypatch.setattr(files, "atomic_write_text", ctrl_c_on_json)
+    code, err = run_cli(argv[:3] + ["C_m=600:900:2"] + argv[4:], capsys)
+    assert code == 130 and {p.name: p.read_bytes() for p in out.iterdir()} == before

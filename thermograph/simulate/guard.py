@@ -116,4 +116,48 @@ def enforce(result, strict: bool | None = None) -> GuardReport:
     return report
 
 
-__all__ = ["GuardReport", "STRICT_ENV", "check", "enforce", "strict_mode"]
+def check_variants(closure_relative, peak, final, states, variants) -> list[str]:
+    """The guard for batches of variants that keep only each variant's closure, peak and final temperatures.
+
+    Parameters
+    ----------
+    closure_relative
+        Energy-audit closure of each variant over its throughput, shape (variants,). [-]
+    peak, final
+        Peak and final temperature of every state node, shape (variants, states). [K]
+    states
+        Names of the state nodes.
+    variants
+        Parameter values of each variant (mappings), to name the failing ones.
+
+    Returns
+    -------
+    list of str
+        One line per failing variant (empty when all pass). A minimum is not kept by batches: the final
+        temperature stands in for the lower bound.
+    """
+    from thermograph.simulate.results import T_MAX, T_MIN
+    import numpy as np
+    out = []
+    for b, v in enumerate(variants):
+        label = ", ".join(f"{k} = {x:g}" for k, x in dict(v).items()) or f"variant {b}"
+        c = float(closure_relative[b])
+        if not c <= CLOSURE_TOLERANCE:
+            out.append(f"{label}: the energy audit does not close ({c:.3g} of the throughput)")
+        hi, lo = np.asarray(peak[b], dtype=float), np.asarray(final[b], dtype=float)
+        for i in np.flatnonzero(~((hi <= T_MAX) & (lo >= T_MIN))):
+            out.append(f"{label}: node {states[i]} leaves {T_MIN}-{T_MAX} K (peak {hi[i]:.1f} K, final {lo[i]:.1f} K)")
+    return out
+
+
+def enforce_variants(closure_relative, peak, final, states, variants, strict: bool | None = None) -> list[str]:
+    """:func:`check_variants`, raising :class:`SimulationError` in strict mode when a variant fails."""
+    problems = check_variants(closure_relative, peak, final, states, variants)
+    if problems and (strict_mode() if strict is None else strict):
+        shown = problems[:10] + ([f"... and {len(problems) - 10} more"] if len(problems) > 10 else [])
+        raise SimulationError(f"{len(problems)} problem(s) of the conservation guard ({STRICT_ENV}=1): "
+                              + "; ".join(shown))
+    return problems
+
+
+__all__ = ["GuardReport", "STRICT_ENV", "check", "check_variants", "enforce", "enforce_variants", "strict_mode"]
