@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 
 import networkx as nx
 import sympy as sp
+from sympy.core.function import AppliedUndef
 
 from thermograph.errors import CompileError
 from thermograph.graph import TIME, EngineGraph, temperature_symbol
@@ -68,9 +69,30 @@ class SymbolicSystem:
         return [a.symbol for a in self.algebraic]
 
 
+#: Expanded correlation calls: the same call appears in two node balances, an observable and an energy
+#: integral, and expanding it (the physics function on symbols) dominated building the VIPER system.
+_EXPANDED: dict = {}
+
+
 def _x(expr) -> sp.Expr:
     """Expand correlation calls (``vogel(T_film)``) into the physics functions' expressions."""
-    return registry.expand(expr)
+    expr = sp.sympify(expr)
+    apps = [a for a in expr.atoms(AppliedUndef) if a.func.__name__ in registry.CORRELATIONS]
+    if not apps:
+        return expr
+    # outermost calls only: expanding one expands the calls nested in its arguments
+    inner = {x for a in apps for arg in a.args for x in arg.atoms(AppliedUndef)}
+    rep = {}
+    for a in apps:
+        if a in inner:
+            continue
+        hit = _EXPANDED.get(a)
+        if hit is None:
+            if len(_EXPANDED) > 20000:
+                _EXPANDED.clear()
+            hit = _EXPANDED[a] = registry.expand(a)
+        rep[a] = hit
+    return registry.expand(expr.xreplace(rep))
 
 
 def friction_power(graph: EngineGraph, fmep: sp.Expr) -> sp.Expr:
