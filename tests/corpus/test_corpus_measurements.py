@@ -84,12 +84,16 @@ def test_missing_measurement_file(tmp_path):
 
 @pytest.mark.parametrize("case", ["non-monotonic times", "semicolon delimiter", "UTF-16 encoding", "empty file"])
 def test_bad_measurement_file_through_the_cli(tmp_path, capsys, case):
+    # against the small corpus engine (compiles in a blink), whose nodes are m1, m2, sump, gallery
+    from corpus_builders import workbook
     _, name, content, pattern = next(c for c in CASES if c[0] == case)
+    content = content.replace("T:coolant", "T:sump") if isinstance(content, str) else content
     path = _write(tmp_path, name, content)
-    code, err = run_cli(["compare", "demo", "--measurements", str(path), "--out", str(tmp_path / "out"), "--quiet"],
-                        capsys)
+    out = tmp_path / "out"
+    code, err = run_cli(["compare", str(workbook(tmp_path)), "--measurements", str(path), "--out", str(out),
+                         "--quiet"], capsys)
     assert_user_error(code, err, "^" + re.escape(str(path)) + pattern)
-    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())  # nothing written
+    assert not out.exists() or not any(out.iterdir())  # nothing written
 
 
 @pytest.mark.xfail(strict=True, reason="validate/measurements.py opens a measurement .xlsx with openpyxl without "
