@@ -116,6 +116,15 @@ def test_studies_say_what_the_engine_lacks():
         run_study("warp-drive", demo_engine())
 
 
+def test_all_runs_what_it_can_and_names_what_it_cannot(tmp_path):
+    g = demo_with_fuel()
+    del g.links["oil_cooler"]
+    with pytest.raises(ThermographError, match=r"1 of 9 studies could not run: cooler-effectiveness .*no oil cooler"):
+        run_study("all", g, tmp_path, ctx=StudyContext(g, t_end=30.0))
+    written = {p.parent.name for p in tmp_path.glob("*/study.json")}
+    assert written == set(STUDIES) - {"cooler-effectiveness"}
+
+
 def test_cli_study(tmp_path, capsys):
     assert main(["study", "local-temperature", "demo", "--out", str(tmp_path), "--quiet"]) == 0
     assert json.loads((tmp_path / "study.json").read_text())["study"] == "local-temperature"

@@ -23,11 +23,23 @@ def run_study(name: str, graph, out=None, ctx: StudyContext | None = None, t_end
               progress=None):
     """Run study ``name`` (or ``all``) on ``graph``; write its outputs into ``out`` (``out/<name>`` for all).
 
-    Returns the :class:`~thermograph.studies.runner.StudyResult` (a list of them for ``all``).
+    Returns the :class:`~thermograph.studies.runner.StudyResult` (a list of them for ``all``). With ``all``,
+    a study the engine lacks the parts for does not stop the others: they run, and one
+    :class:`~thermograph.errors.ThermographError` names every study that could not.
     """
     ctx = ctx or StudyContext(graph, t_end=t_end, progress=progress)
     if name == "all":
-        return [run_study(n, graph, None if out is None else Path(out) / n, ctx) for n in STUDIES]
+        # every study that the engine has the parts for runs; the others are named together at the end
+        results, failed = [], []
+        for n in STUDIES:
+            try:
+                results.append(run_study(n, graph, None if out is None else Path(out) / n, ctx))
+            except ThermographError as exc:
+                failed.append(f"{n} ({exc})")
+        if failed:
+            raise ThermographError(f"{len(failed)} of {len(STUDIES)} studies could not run: " + "; ".join(failed)
+                                   + (f"; the other {len(results)} wrote their outputs" if results else ""))
+        return results
     if name not in STUDIES:
         raise ThermographError(f"unknown study {name!r}: expected one of {', '.join(STUDIES)} or all")
     result = STUDIES[name](ctx)
