@@ -98,7 +98,8 @@ def test_bad_measurement_file_through_the_cli(tmp_path, capsys, case):
 
 @pytest.mark.xfail(strict=True, reason="validate/measurements.py opens a measurement .xlsx with openpyxl without "
                                        "checking its zip directory first: a small file that inflates hugely is "
-                                       "inflated (the engine reader refuses it, sheets.workbook._check_zip)")
+                                       "inflated; sheets.workbook.check_archive(path, MeasurementError) before "
+                                       "openpyxl would refuse it as the engine reader does")
 def test_measurement_xlsx_zip_bomb_is_refused_before_inflating(tmp_path, monkeypatch):
     # [Content_Types].xml of 32 MiB of zeros (about 32 KiB deflated, 1000:1): openpyxl reads it whole
     path = tmp_path / "bomb.xlsx"
@@ -117,3 +118,12 @@ def test_measurement_xlsx_zip_bomb_is_refused_before_inflating(tmp_path, monkeyp
     with pytest.raises(MeasurementError, match=r"bomb.xlsx: .*zip bomb"):
         read_measurements(path, KNOWN)
     assert opened == []  # refused from the zip directory alone
+
+
+def test_the_archive_check_speaks_the_measurement_reader_s_error(tmp_path):
+    from thermograph.sheets.workbook import check_archive
+    path = tmp_path / "bomb.xlsx"
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("[Content_Types].xml", bytes(8 * 2**20))  # 8 MiB of zeros: about 1000:1, over the 200:1 limit
+    with pytest.raises(MeasurementError, match=r"bomb.xlsx: member \[Content_Types\].xml compresses \d+:1"):
+        check_archive(path, MeasurementError)

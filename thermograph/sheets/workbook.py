@@ -63,20 +63,35 @@ class _Problems:
         raise WorkbookError(text, self.items[0][0])
 
 
-def _check_zip(path: Path):
+def check_archive(path, error=WorkbookError) -> None:
+    """Refuse an .xlsx that is not a sound zip archive or that would inflate beyond the limits.
+
+    Checked from the zip directory (:data:`MAX_UNCOMPRESSED` in all, :data:`MAX_RATIO` for a
+    member over 1 MiB), then every member is inflated in 1 MiB chunks, which stops at the size
+    the directory declares; nothing is held in memory. Any reader of user .xlsx files should call
+    this before openpyxl (which inflates whole members).
+
+    Parameters
+    ----------
+    path
+        The file.
+    error
+        The ThermographError subclass to raise (WorkbookError; a measurement reader passes MeasurementError).
+    """
+    path = Path(path)
     try:
         with zipfile.ZipFile(path) as z:
             infos = z.infolist()
     except (zipfile.BadZipFile, OSError, EOFError, ValueError) as exc:
-        raise WorkbookError(f"not a readable .xlsx workbook (a zip archive): {exc}", str(path)) from None
+        raise error(f"not a readable .xlsx workbook (a zip archive): {exc}", str(path)) from None
     total = sum(i.file_size for i in infos)
     if total > MAX_UNCOMPRESSED:
-        raise WorkbookError(f"the workbook unpacks to {total} bytes, more than the limit of "
-                            f"{MAX_UNCOMPRESSED} (a zip bomb?)", str(path))
+        raise error(f"the workbook unpacks to {total} bytes, more than the limit of "
+                    f"{MAX_UNCOMPRESSED} (a zip bomb?)", str(path))
     for i in infos:
         if i.file_size > 2**20 and i.file_size > MAX_RATIO * max(i.compress_size, 1):
-            raise WorkbookError(f"member {i.filename} compresses {i.file_size // max(i.compress_size, 1)}:1, "
-                                f"more than {MAX_RATIO}:1 (a zip bomb?)", str(path))
+            raise error(f"member {i.filename} compresses {i.file_size // max(i.compress_size, 1)}:1, "
+                        f"more than {MAX_RATIO}:1 (a zip bomb?)", str(path))
     # The directory may lie about sizes, and zipfile's read() of a whole member inflates all of its data
     # whatever the directory says. Inflating each member here in bounded chunks stops at the declared size
     # (zipfile then checks the CRC), so nothing is ever inflated beyond the limits checked above.
@@ -87,8 +102,8 @@ def _check_zip(path: Path):
                     while fh.read(2**20):
                         pass
     except (zipfile.BadZipFile, OSError, EOFError, ValueError, NotImplementedError, zlib.error) as exc:
-        raise WorkbookError(f"not a readable .xlsx workbook: a member is damaged or is larger than the zip "
-                            f"directory says ({type(exc).__name__}: {exc})", str(path)) from None
+        raise error(f"not a readable .xlsx workbook: a member is damaged or is larger than the zip "
+                    f"directory says ({type(exc).__name__}: {exc})", str(path)) from None
 
 
 def _empty(v) -> bool:
@@ -275,7 +290,7 @@ class _Reader:
     # ---------------------------------------------------------------- workbook
     def read(self) -> EngineGraph:
         import openpyxl
-        _check_zip(self.path)
+        check_archive(self.path)
         try:
             wb = openpyxl.load_workbook(self.path, read_only=False, data_only=False, keep_links=False)
         except Exception as exc:  # openpyxl raises many types for a damaged file
@@ -857,4 +872,4 @@ def save_atomic(wb, path: Path) -> Path:
     return path
 
 
-__all__ = ["read_workbook", "write_workbook", "build_workbook", "save_atomic"]
+__all__ = ["read_workbook", "write_workbook", "build_workbook", "save_atomic", "check_archive"]
