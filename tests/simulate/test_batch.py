@@ -121,3 +121,12 @@ def test_batch_errors_name_the_problem():
         simulate_batch(m, {"h": [1.0, 2.0], "A": [1.0]}, sched, 10.0)
     with pytest.raises(ThermographError, match="tolerance must be"):
         simulate_batch(m, [{}], sched, 10.0, tolerance="max")
+
+
+def test_a_batch_of_one_is_the_ordinary_run():
+    m = compile_graph(_chain())
+    sched = Schedule({"T_amb": T_AMB, "P": 80.0})
+    res = simulate_batch(m, [{"G": 1.5}], sched, 300.0, start=T_AMB, output_dt=10.0)
+    one = simulate(m.with_parameters(G=1.5), sched, 300.0, start=T_AMB, output_dt=10.0)
+    np.testing.assert_array_equal(res.T[0], one.T)
+    assert res.closure_relative[0] == one.audit.closure_relative

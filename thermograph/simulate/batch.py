@@ -215,6 +215,10 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
         raise ThermographError("the run needs a positive duration: give t_end or a schedule with a duration")
     variants = _variant_values(model, values)
     B, n, q_model = len(variants), model.n, model.q
+    if B == 1:
+        # one variant: the ordinary run (plain-Python right-hand side; NumPy's per-call cost on one column
+        # is ~10x that of the floats, so a batch of one would be the slowest way to do it)
+        return _single(model, variants[0], schedule, t_end, start, rtol, atol, output_dt, audit, wall0)
     q = q_model if audit else 0
     P = parameter_matrix(model, variants)
     K = model.constants(P)
@@ -307,6 +311,18 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
     closure = _closure(model, P, T, E, u0, s0) if audit else np.full(B, np.nan)
     stats["wall_s"] = _time.perf_counter() - wall0
     return BatchResult(model, t_out, T, E, variants, closure, schedule, stats)
+
+
+def _single(model, values, schedule, t_end, start, rtol, atol, output_dt, audit, wall0) -> BatchResult:
+    from thermograph.simulate.run import simulate
+    if isinstance(start, str) and start != "cold":
+        raise ThermographError(f"a batch starts 'cold' or from a temperature in K, not {start!r}")
+    r = simulate(model.with_parameters(**values), schedule, t_end, start, rtol=rtol, atol=atol, output_dt=output_dt)
+    E = r.E if audit else r.E[:0]
+    closure = np.array([r.audit.closure_relative if audit else np.nan])
+    stats = {"nfev": r.stats.nfev, "njev": r.stats.njev, "nlu": r.stats.nlu, "steps": None, "rtol": rtol,
+             "atol": atol, "variants": 1, "segments": r.stats.segments, "wall_s": _time.perf_counter() - wall0}
+    return BatchResult(model, r.time, r.T[None], E[None], [dict(values)], closure, schedule, stats)
 
 
 def _closure(model, P, T, E, u0, s0) -> np.ndarray:
