@@ -49,3 +49,17 @@ def test_in_strict_mode_a_run_outside_the_bounds_is_an_error(tmp_path, capsys):
     assert_user_error(code, err, r"^t = 600\.000 s: run of corpus fails the conservation guard \(THERMOGRAPH_STRICT=1\): "
                                  r"physical bound violated: node m1 at \d+\.\d K at t = 1\.0 s")
     assert (out / "timeseries.csv").exists() and not (out / "summary.json").exists()
+
+
+def test_a_diverging_model_stops_naming_the_runaway_node_and_keeps_results(tmp_path, capsys):
+    # half of 1E-4 T^3 W into m1 (C = 1000 J/K): the gain 1.5E-4 T^2 W/K outgrows the 10 W/K loss to air from
+    # T = 258 K on, so from 293 K T_m1 runs away in finite time; the solver's step shrinks to nothing (this
+    # crashed with an AttributeError: scipy reports the failure as step()'s return value)
+    out = tmp_path / "out"
+    code, err = run_cli(["run", str(workbook(tmp_path, cell("Sources", 2, 1, "=1E-4*T_m1^3"))), "--out", str(out),
+                         *RUN], capsys)
+    assert_user_error(code, err, r"^t = \d+\.\d{3} s: the solver stopped \(Required step size is less than spacing "
+                                 r"between numbers\.\): the model diverges or is too stiff; the nodes changing "
+                                 r"fastest at t = \d+\.\d{3} s are m1 [\d.e+]+ degC \([\d.e+]+ K/s\), m2 ")
+    rows = (out / "timeseries.csv").read_text().splitlines()
+    assert rows[0].startswith("time_s,") and len(rows) > 10

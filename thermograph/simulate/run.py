@@ -30,8 +30,15 @@ KELVIN = 273.15
 
 
 class _Fault(Exception):
-    def __init__(self, t, bad):
-        self.t, self.bad = t, bad
+    def __init__(self, t, bad, integrals=()):
+        self.t, self.bad, self.integrals = t, bad, list(integrals)
+
+
+class _Stalled(Exception):
+    """The solver gave up (step size too small: a diverging or very stiff model)."""
+
+    def __init__(self, t, message):
+        self.t, self.message = t, message
 
 
 def _initial_state(model, schedule, start, s0, hot_inputs=None):
@@ -105,7 +112,7 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
 
     names, nominal = model.inputs, model.input_nominal
     stats = SolverStats(method=method, rtol=rtol, atol=atol)
-    last_good = {"t": 0.0, "x": x0.copy()}
+    last_good = {"t": 0.0, "x": x0.copy(), "dx": np.zeros(model.n)}
     tick = {"wall": 0.0}
 
     def fun(t, z):
@@ -118,8 +125,8 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
         dz = model.rhs(t, z, u, s_cur)
         if not np.all(np.isfinite(dz)):
             bad = [model.states[i] for i in np.flatnonzero(~np.isfinite(dz[: model.n]))]
-            raise _Fault(t, bad or ["(an energy integral)"])
-        last_good["t"], last_good["x"] = t, z[: model.n].copy()
+            raise _Fault(t, bad, [model.quadrature_names[j] for j in np.flatnonzero(~np.isfinite(dz[model.n:]))])
+        last_good["t"], last_good["x"], last_good["dx"] = t, z[: model.n].copy(), dz[: model.n].copy()
         return dz
 
     def jac(t, z):
@@ -166,10 +173,18 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
             t0, z = t1, zs[-1][:, -1]
     except _Fault as f:
         partial = _assemble(model, schedule, ts, zs, ss, events_log, stats, wall0, x0, z0) if ts else None
-        last = ", ".join(f"{n} {last_good['x'][model.states.index(n)] - KELVIN:.2f} degC"
-                         for n in f.bad if n in model.states)
-        raise SimulationError(f"non-finite temperature derivatives at nodes {', '.join(f.bad)}"
-                              + (f"; last good values at t = {last_good['t']:.3f} s: {last}" if last else ""),
+        if f.bad:
+            last = ", ".join(f"{n} {_degC(last_good['x'][model.states.index(n)])} degC" for n in f.bad)
+            text = (f"non-finite temperature derivatives at nodes {', '.join(f.bad)}; last good values at "
+                    f"t = {last_good['t']:.3f} s: {last}")
+        else:  # only energy integrals: a heat flow too large for a double, at finite temperature derivatives
+            text = (f"non-finite energy integrals of {', '.join(f.integrals)}; the nodes changing fastest at "
+                    f"t = {last_good['t']:.3f} s are {_suspects(model, last_good)}")
+        raise SimulationError(text, location=f"t = {f.t:.3f} s", partial=partial) from None
+    except _Stalled as f:
+        partial = _assemble(model, schedule, ts, zs, ss, events_log, stats, wall0, x0, z0) if ts else None
+        raise SimulationError(f"the solver stopped ({f.message}): the model diverges or is too stiff; the nodes "
+                              f"changing fastest at t = {last_good['t']:.3f} s are {_suspects(model, last_good)}",
                               location=f"t = {f.t:.3f} s", partial=partial) from None
     except SimulationError as exc:
         if exc.partial is None and ts:
@@ -201,9 +216,9 @@ def _segment(fun, jac, t0, t1, z0, method, rtol, atol, max_step, t_out, events, 
     i_out = 0
     try:
         while solver.status == "running":
-            solver.step()
+            message = solver.step()  # scipy's OdeSolver reports a failure by the return value, not an attribute
             if solver.status == "failed":
-                raise SimulationError(f"the solver stopped: {solver.message}", location=f"t = {solver.t:.3f} s")
+                raise _Stalled(solver.t, message)
             t_new = solver.t
             dense = None
             hit = None
@@ -237,6 +252,19 @@ def _segment(fun, jac, t0, t1, z0, method, rtol, atol, max_step, t_out, events, 
         stats.nlu += int(solver.nlu)
         stats.segments += 1
     return None
+
+
+def _degC(T) -> str:
+    """A temperature [K] in degC for a message: two decimals, or three digits when it has run away."""
+    v = float(T) - KELVIN
+    return f"{v:.2f}" if abs(v) < 1e5 else f"{v:.3g}"
+
+
+def _suspects(model, last_good, k: int = 3) -> str:
+    """The ``k`` states whose temperatures changed fastest at the last good evaluation, with values and rates."""
+    rate = np.abs(np.nan_to_num(last_good["dx"], nan=0.0, posinf=0.0, neginf=0.0))
+    idx = [i for i in np.argsort(-rate, kind="stable")[:k] if rate[i] > 0] or list(range(min(k, model.n)))
+    return ", ".join(f"{model.states[i]} {_degC(last_good['x'][i])} degC ({last_good['dx'][i]:.3g} K/s)" for i in idx)
 
 
 def _could_fire(spec, s_cur, model) -> bool:
