@@ -248,6 +248,8 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
     if not audit:
         rows_q, cols_q = rows_q[:0], cols_q[:0]
     linalg = _BlockLU(n, q, B, rows_q, cols_q, stats)
+    r_all = np.concatenate([rows_x, n + rows_q])
+    c_all = np.concatenate([cols_x, cols_q])
 
     def fun(t, z):
         u = schedule.matrix(names, nominal, t)
@@ -267,20 +269,22 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
         h = FD_STEP * np.maximum(np.abs(X), 1.0)
         Xp = np.repeat(X[:, :, None], n_col + 1, axis=2)
         Xp[np.arange(n), :, colour] += h
-        Pp = np.repeat(P[:, :, None], n_col + 1, axis=2).reshape(P.shape[0], -1)
-        Kp = np.repeat(K_arr[:, :, None], n_col + 1, axis=2).reshape(len(K_arr), -1)
-        F = model.rhs(t, Xp.reshape(n, -1), u, s0, Pp, Kp).reshape(n + q_model, B, n_col + 1)
-        D = (F[:, :, colour] - F[:, :, n_col:]) / h.T[None, :, :]  # (n+q, B, n): column j of variant b
+        # states (n, B, colours + 1) against parameters (n_p, B, 1): the generated code broadcasts
+        F = model.rhs(t, Xp, u, s0, P[:, :, None], K_arr[:, :, None])
+        # only the structural non-zeros: (nnz, B)
+        vals = (F[r_all, :, colour[c_all]] - F[r_all, :, n_col]) / h[c_all]
         Jxx = np.zeros((B, n, n))
-        Jxx[:, rows_x, cols_x] = D[rows_x, :, cols_x].T
-        return _Blocks(Jxx, D[n + rows_q, :, cols_q].T)
+        Jxx[:, rows_x, cols_x] = vals[: len(rows_x)].T
+        return _Blocks(Jxx, vals[len(rows_x):].T)
 
     t_out = np.arange(0.0, t_end + 0.5 * output_dt, output_dt)
     t_out = t_out[t_out <= t_end]
     if t_out[-1] < t_end:
         t_out = np.append(t_out, t_end)
     stops = np.concatenate([[0.0], schedule.breakpoints(names, 0.0, t_end), [t_end]])
-    Zs = [z0[:, None]]
+    Zout = np.empty((len(z0), len(t_out)))  # filled in place: for 1000 VIPER variants this is 1.3 GB
+    Zout[:, 0] = z0
+    k_out = 1
     t0, z = 0.0, z0
     for t1 in stops[1:]:
         solver = BDF(fun, t0, z, float(t1), rtol=rtol * scale, atol=atol_vec,
@@ -301,12 +305,13 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
                 j += 1
             if j > i:
                 dense = solver.dense_output()
-                Zs.append(np.atleast_2d(dense(want[i:j])).reshape(len(z0), -1))
+                Zout[:, k_out:k_out + j - i] = np.atleast_2d(dense(want[i:j])).reshape(len(z0), -1)
+                k_out += j - i
                 i = j
         stats["nfev"] += solver.nfev
         stats["segments"] = stats.get("segments", 0) + 1
         t0, z = float(t1), solver.y.copy()
-    Z = np.concatenate(Zs, axis=1).reshape(B, n + q, -1)
+    Z = Zout.reshape(B, n + q, -1)
     T, E = Z[:, :n], Z[:, n:]
     closure = _closure(model, P, T, E, u0, s0) if audit else np.full(B, np.nan)
     stats["wall_s"] = _time.perf_counter() - wall0
