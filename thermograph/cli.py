@@ -207,7 +207,8 @@ def cmd_sweep(args) -> int:
     start = args.start or str(op.get("start", "cold"))
     model = compile_graph(graph)
     cycle, sched, T_start = _schedule(model, args.cycle or op.get("cycle", "anedc"), start,
-                                      op.get("ambient_degC", DEFAULT_AMBIENT_DEGC))
+                                      op.get("ambient_degC", DEFAULT_AMBIENT_DEGC),
+                                      cycle_cell=None if args.cycle else _CELLS.get("operating cycle"))
     if T_start == "hot":
         raise ThermographError("a sweep starts cold or from a temperature in degC (--start), not hot")
     vary = dict(parse_vary(v) for v in args.vary)
