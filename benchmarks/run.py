@@ -260,13 +260,74 @@ def _child(name, repeat, cache):
     return {"error": (p.stderr.strip().splitlines() or ["failed"])[-1]}
 
 
+def _g(r, name, key, fmt="{:.3g}", unit=""):
+    v = r.get(name, {}).get(key)
+    if v is None:
+        return "n/a" if name in r else "not run"
+    return (fmt.format(v) if isinstance(v, (int, float)) else str(v)) + unit
+
+
+def table(res: dict) -> str:
+    """The results as the markdown table of benchmarks/README.md (goals of issue 8 beside them)."""
+    r = res["results"]
+    rows = [
+        ("VIPER compile, cold (empty cache)", _g(r, "compile_viper_cold", "seconds", unit=" s")
+         + f" (equations {_g(r, 'compile_viper_cold', 'equations_s', unit=' s')}, "
+           f"code generation {_g(r, 'compile_viper_cold', 'codegen_s', unit=' s')})", "3 s"),
+        ("VIPER compile, warm (cached)", _g(r, "compile_viper_warm", "seconds", unit=" s"), "0.3 s"),
+        ("VIPER aNEDC from cold (1180 s)", _g(r, "anedc_viper", "seconds", unit=" s")
+         + f", {_g(r, 'anedc_viper', 'nfev', '{}')} RHS evaluations, "
+           f"{_g(r, 'anedc_viper', 'rhs_us', '{:.0f}')} us per RHS", "0.3 s"),
+        ("VIPER 1500 s warm-up, 2000 rev/min 30 N m", _g(r, "warmup_1500s_viper", "seconds", unit=" s")
+         + f", {_g(r, 'warmup_1500s_viper', 'nfev', '{}')} evaluations", ""),
+        ("NumPy reference vs thermograph, RHS at one state", "max relative difference "
+         + _g(r, "reference_anedc", "rhs_rel_dev", "{:.1e}"), "same equations"),
+        ("NumPy reference vs thermograph, temperatures", "max abs dT "
+         + _g(r, "reference_warmup", "max_dT_K", "{:.3f}", " K") + " (warm-up), "
+         + _g(r, "reference_anedc", "max_dT_K", "{:.3f}", " K") + " (aNEDC), both BDF rtol 1e-6", ""),
+        ("ratio thermograph / reference, per RHS evaluation",
+         _g(r, "reference_anedc", "rhs_ratio", "{:.2f}") + f" ({_g(r, 'reference_anedc', 'rhs_us_thermograph', '{:.0f}')}"
+         f" vs {_g(r, 'reference_anedc', 'rhs_us_reference', '{:.0f}')} us)", "<= 1.5"),
+        ("ratio thermograph / reference, per aNEDC",
+         _g(r, "reference_anedc", "cycle_ratio", "{:.2f}") + f" ({_g(r, 'reference_anedc', 'cycle_s_thermograph')}"
+         f" vs {_g(r, 'reference_anedc', 'cycle_s_reference')} s)", "<= 1.5"),
+    ]
+    for B in (1, 10, 100, 1000):
+        name = f"batch_{B}"
+        rows.append((f"batch of {B} variant(s) over the aNEDC (with energy audit)",
+                     _g(r, name, "seconds", unit=" s") + f", {_g(r, name, 'per_variant_s', unit=' s')} per variant, "
+                     f"{_g(r, name, 'steps', '{}')} steps", "1000 in 30 s" if B == 1000 else ""))
+    rows.append(("batch of 1000, temperatures only (audit=False)", _g(r, "batch_1000_noaudit", "seconds", unit=" s")
+                 + f", {_g(r, 'batch_1000_noaudit', 'per_variant_s', unit=' s')} per variant", "1000 in 30 s"))
+    rows.append(("batch of 100, every variant within tolerance (tolerance='each')",
+                 _g(r, "batch_100_each", "seconds", unit=" s") + f", {_g(r, 'batch_100_each', 'steps', '{}')} steps",
+                 ""))
+    rows.append(("multi-cylinder VIPER", _g(r, "multi_cylinder", "seconds", unit=" s")
+                 if "error" not in r.get("multi_cylinder", {}) else "not run: " + r["multi_cylinder"]["error"], ""))
+    for n in (100, 500, 2000):
+        name = f"synthetic_{n}"
+        rows.append((f"synthetic {n}-state network, 1000 s", _g(r, name, "seconds", unit=" s")
+                     + f"; {_g(r, name, 'rhs_us', '{:.0f}')} us per RHS, {_g(r, name, 'per_eval_us', '{:.0f}')} us "
+                     f"per evaluation incl. solver; compile {_g(r, name, 'compile_s', unit=' s')}",
+                     "linear growth" if n == 2000 else ""))
+    peaks = [f"{k} {v['peak_MiB']:.0f}" for k, v in r.items() if "peak_MiB" in v]
+    rows.append(("peak memory [MiB]", ", ".join(peaks), ""))
+    out = ["| case | measured | goal |", "|---|---|---|"] + [f"| {a} | {b} | {c} |" for a, b, c in rows]
+    return "\n".join(out)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="skip the slow cases (" + ", ".join(SLOW) + ")")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--only", nargs="*", help="run only these cases")
     ap.add_argument("--json", default=os.path.join(HERE, "results.json"))
+    ap.add_argument("--table", metavar="JSON", help="only print the markdown table of an earlier results file")
     args = ap.parse_args(argv)
+    if args.table:
+        with open(args.table) as fh:
+            print(table(json.load(fh)))
+        return 0
     names = [n for n in CASES if not (args.quick and n in SLOW) and (not args.only or n in args.only)]
     results = {}
     load0 = os.getloadavg()
@@ -277,9 +338,11 @@ def main(argv=None) -> int:
                                                for k, v in results[name].items()), flush=True)
     load1 = os.getloadavg()
     print(f"load average (1, 5, 15 min) before {load0}, after {load1}")
+    doc = {"results": results, "loadavg_before": load0, "loadavg_after": load1, "repeat": args.repeat,
+           "date_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime())}
     with open(args.json, "w") as fh:
-        json.dump({"results": results, "loadavg_before": load0, "loadavg_after": load1, "repeat": args.repeat,
-                   "date_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime())}, fh, indent=2)
+        json.dump(doc, fh, indent=2)
+    print(table(doc))
     return 0
 
 
