@@ -12,6 +12,8 @@ metadata that maps them back is kept beside the source.
 
 from __future__ import annotations
 
+import re
+
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 from sympy.printing.pycode import PythonCodePrinter
@@ -19,15 +21,33 @@ from sympy.printing.pycode import PythonCodePrinter
 from thermograph.compile.equations import SymbolicSystem
 
 #: Bump when the generated code changes shape: it invalidates cached models.
-CODEGEN_VERSION = 7
+CODEGEN_VERSION = 8
 
 NEWTON_MAX_ITER = 50
 NEWTON_TOL = 1e-9        # K
 NEWTON_MAX_STEP = 50.0   # K, damping of the first iterations from a poor guess
 
 
+_INTERNAL = re.compile(r"^(c\d+_\d+|k_\d+|[xypus]_\d+|t)$")
+
+
+def _print_symbol(printer, expr):
+    """Model symbols print as their code names (no user text reaches the code); internal temporaries as is."""
+    name = printer.code_names.get(expr)
+    if name is None:
+        if not (_INTERNAL.match(expr.name) and expr.is_real is None):  # ours carry no assumptions, model ones are real
+            raise ValueError(f"symbol {expr.name!r} is not a state, algebraic node, parameter, input or switch")
+        name = expr.name
+    return name
+
+
 class _Printer(NumPyPrinter):
     """NumPy printer whose Min/Max broadcast scalars against arrays."""
+
+    code_names: dict = {}
+
+    def _print_Symbol(self, expr):
+        return _print_symbol(self, expr)
 
     def _nested(self, func, args):
         args = [self._print(a) for a in args]
@@ -54,8 +74,13 @@ class _ScalarPrinter(PythonCodePrinter):
     evaluated thousands of times per cycle on one state vector.
     """
 
+    code_names: dict = {}
+
     def _print_Heaviside(self, expr):
         return f"_heaviside({self._print(expr.args[0])})"
+
+    def _print_Symbol(self, expr):
+        return _print_symbol(self, expr)
 
 
 class Names:
@@ -76,15 +101,15 @@ class Names:
         self.sub[sp.Symbol("t", real=True)] = sp.Symbol("t")
         self.n_x, self.n_y = len(system.state_symbols), len(system.algebraic)
         self.n_p, self.n_u, self.n_s = len(params), len(inputs), len(switches)
-        self._memo: dict = {}
+        # the printers write every model symbol under its code name: renaming the expressions themselves
+        # (xreplace rebuilds every node) took a third of the code generation
+        self.code: dict[sp.Symbol, str] = {s: c.name for s, c in self.sub.items()}
+        self.params = {s for s, c in self.sub.items() if c.name.startswith("p_")}
+        self.x = list(system.state_symbols)
+        self.y = [a.symbol for a in system.algebraic]
 
     def __call__(self, expr) -> sp.Expr:
-        # the same balances are renamed for several generated functions: once is enough
-        expr = sp.sympify(expr)
-        out = self._memo.get(expr)
-        if out is None:
-            out = self._memo[expr] = expr.xreplace(self.sub)
-        return out
+        return sp.sympify(expr)
 
 
 class _Cse:
@@ -107,10 +132,11 @@ class _Cse:
 
 
 class _Writer:
-    def __init__(self, scalar: bool = False, cse: _Cse | None = None):
+    def __init__(self, names: "Names", scalar: bool = False, cse: _Cse | None = None):
         self.lines: list[str] = []
         settings = {"fully_qualified_modules": True, "inline": True, "allow_unknown_functions": False}
         self.printer = _ScalarPrinter(settings) if scalar else _Printer(settings)
+        self.printer.code_names = names.code
         self.cse = cse or _Cse()
 
     def emit(self, line: str, indent: int = 1):
@@ -154,7 +180,8 @@ def _stack(w: _Writer, name: str, values: list[str], indent: int = 1):
 class _Hoist:
     """Collects the largest subexpressions that depend on parameters only, as symbols ``k_i``."""
 
-    def __init__(self):
+    def __init__(self, params: set):
+        self.params = params
         self.table: dict[sp.Expr, sp.Symbol] = {}
         self.order: list[tuple[sp.Symbol, sp.Expr]] = []
         self._memo: dict[sp.Basic, int] = {}
@@ -164,7 +191,7 @@ class _Hoist:
         r = self._memo.get(e)
         if r is None:
             if e.is_Symbol:
-                r = 1 if e.name.startswith("p_") else 2
+                r = 1 if e in self.params else 2
             elif e.is_Atom:
                 r = 0
             else:
@@ -202,7 +229,7 @@ def _rhs_plan(system: SymbolicSystem, names: Names, hoist: _Hoist):
             alg.append((k, hoist(names(a.explicit)), None))
             continue
         R = names(a.residual)
-        dR = sp.diff(R, sp.Symbol(f"y_{k}"))
+        dR = sp.diff(R, a.symbol)
         alg.append((k, hoist(names(a.guess)), (hoist(R), hoist(dR))))
     ders = [hoist(names(q / c)) for q, c in zip(system.net_heat, system.capacities)]
     ders += [hoist(names(e)) for e in system.quadratures.values()]
@@ -248,8 +275,7 @@ def _derivatives(system: SymbolicSystem, names: Names, analytic: bool = True):
     The structure comes from the free symbols alone (cheap); the symbolic
     derivatives are taken only when ``analytic`` (expr is None otherwise).
     """
-    xs = [sp.Symbol(f"x_{i}") for i in range(names.n_x)]
-    ys = [sp.Symbol(f"y_{k}") for k in range(names.n_y)]
+    xs, ys = names.x, names.y
     entries = []
 
     def add(block, row, e):
@@ -279,7 +305,7 @@ def generate(system: SymbolicSystem, params: list[str], derived: dict[str, sp.Ex
     Returns ``(source, pattern)`` where pattern is a list of (block, row, col).
     """
     names = Names(system, params, inputs, switches)
-    w = _Writer()
+    w = _Writer(names)
     w.emit("# generated by thermograph.compile.codegen; do not edit", 0)
     w.emit("import math", 0)
     w.emit("import numpy", 0)
@@ -304,7 +330,7 @@ def generate(system: SymbolicSystem, params: list[str], derived: dict[str, sp.Ex
     w.emit("", 0)
 
     # parameter-only subexpressions are computed once per parameter vector (``constants``), not per call
-    hoist = _Hoist()
+    hoist = _Hoist(names.params)
     alg, ders = _rhs_plan(system, names, hoist)
     n_q = len(system.quadratures)
     w.emit("def constants(p):", 0)
@@ -333,7 +359,7 @@ def generate(system: SymbolicSystem, params: list[str], derived: dict[str, sp.Ex
     w.emit("", 0)
 
     # the same right-hand side on Python floats (one state vector): see _ScalarPrinter
-    ws = _Writer(scalar=True, cse=w.cse)
+    ws = _Writer(names, scalar=True, cse=w.cse)
     ws.emit("def rhs_scalar(t, x, p, u, s, k):", 0)
     _header(ws, names, with_y=False)
     ws.unpack("k", "k", len(hoist.order))
