@@ -101,6 +101,27 @@ def test_cli_compare_and_diagnose(tmp_path, capsys):
     assert rows["T:sump"]["rmse_after"] < rows["T:sump"]["rmse_before"]
     html = (tmp_path / "d" / "diagnosis.html").read_text()
     assert "effective sump oil mass" in html and "<script" not in html
+    # --apply again into the same folder: refused before the diagnosis unless --force, and never over the input
+    patched = tmp_path / "d" / "demo_with_candidate_1.xlsx"
+    capsys.readouterr()
+    assert main(["diagnose", "demo", "--measurements", str(f), "--out", str(tmp_path / "d"), "--apply", "1",
+                 "--quiet"]) == 2
+    assert "pass --force" in capsys.readouterr().err
+    before = patched.stat().st_mtime_ns
+    assert main(["diagnose", "demo", "--measurements", str(f), "--out", str(tmp_path / "d"), "--apply", "1",
+                 "--force", "--quiet"]) == 0
+    assert patched.stat().st_mtime_ns != before
+    before = patched.stat().st_mtime_ns
+    # the patched workbook diagnosed in turn (looking for a second effect): the applied effect is part of the
+    # engine now, not a candidate again, and its --apply goes to a new file beside it (the input is kept)
+    assert main(["diagnose", str(patched), "--measurements", str(f), "--out", str(tmp_path / "d"), "--apply", "1",
+                 "--quiet"]) == 0
+    doc = json.loads((tmp_path / "d" / "diagnosis.json").read_text())
+    assert "already in the engine" in doc["not_applicable"]["sump_mass"]
+    assert (tmp_path / "d" / "demo_with_candidate_1_with_candidate_1.xlsx").exists()
+    assert patched.stat().st_mtime_ns == before
+    # with the effect added, what remains is the noise
+    assert doc["significant"] is False
     # a measurement name the engine does not have: exit 2, one paragraph naming the column and a suggestion
     bad = tmp_path / "bad.csv"
     bad.write_text("time_s,N,torque,T:sumpp\n0,800,20,25\n60,800,20,26\n")

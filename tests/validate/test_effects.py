@@ -150,3 +150,16 @@ def test_library_covers_the_issue_list():
         assert e.signals and e.phases and e.reference
         for p in e.parameters:
             assert p.lower <= p.null <= p.upper
+
+
+def test_an_effect_already_in_the_engine_is_not_a_candidate_again():
+    # a workbook written by --apply holds the effect's rows: diagnosing it again must not add them twice
+    g = demo_engine()
+    g2 = effects.patched(g, effects.effect("sump_mass"), {"k_sump_mass": 0.6})
+    _, used, skipped = effects.combined(g2)
+    assert "sump_mass" not in [e.key for e, _ in used]
+    assert skipped["sump_mass"] == "already in the engine (parameter k_sump_mass)"
+    ok, skipped2 = effects.applicable(g2)
+    assert "sump_mass" not in [e.key for e, _ in ok] and "sump_mass" in skipped2
+    # the base engine still has it as a candidate
+    assert "sump_mass" in [e.key for e, _ in effects.combined(g)[1]]

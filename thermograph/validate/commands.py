@@ -46,29 +46,40 @@ def run_compare(graph, measurements, out, cycle=None, start=None, quiet=False) -
     return 0
 
 
-def _patched_path(source: str, out: Path, n: int) -> Path:
+def _patched_path(source: str, out: Path, n: int, force: bool = False) -> Path:
+    """Where ``--apply n`` writes its workbook: never the input; an existing one only with ``force``."""
     stem = Path(source).stem if source != "demo" else "demo"
     path = out / f"{stem}_with_candidate_{n}.xlsx"
     if source != "demo" and path.resolve() == Path(source).resolve():
         raise ThermographError("the patched workbook would overwrite the input; choose another --out",
                                location=str(path))
+    if path.exists() and not force:
+        raise ThermographError("the patched workbook exists; pass --force to overwrite it or choose another --out",
+                               location=str(path))
     return path
 
 
-def run_diagnose(graph, source: str, measurements, out, apply=None, cycle=None, start=None, quiet=False) -> int:
-    """``thermograph diagnose``: compare, localise, discover; with ``apply`` add candidate N and re-run."""
+def run_diagnose(graph, source: str, measurements, out, apply=None, cycle=None, start=None, quiet=False,
+                 force=False) -> int:
+    """``thermograph diagnose``: compare, localise, discover; with ``apply`` add candidate N and re-run.
+
+    ``force`` lets ``--apply`` replace an earlier patched workbook in ``out`` (never the input).
+    """
     from thermograph.validate.diagnose import apply_candidate, diagnose
     from thermograph.validate.effects import combined
+    out = Path(out)
+    # checked before the diagnosis (a minute on VIPER), not after it
+    path = _patched_path(source, out, apply, force) if apply is not None else None
     # the engine with every candidate effect at null: the diagnosis compiles the same graph (a cache hit then)
     model = compile_graph(combined(graph)[0])
     meas = read_measurements(measurements, known_signals(model))
     _say(quiet, f"diagnosing {graph.name} against {meas.source} ({', '.join(meas.signals)}) ...")
     d = diagnose(graph, meas, cycle=cycle, start=start)
-    out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     applied, after_cmp = None, None
     if apply is not None:
-        path = _patched_path(source, out, apply)
+        if path.exists():  # force (checked above): the earlier patched workbook goes
+            path.unlink()
         applied = apply_candidate(d, apply, path)
         after_cmp = applied.comparison
     doc = diagnosis_document(d, applied)

@@ -483,13 +483,22 @@ def library() -> tuple[Effect, ...]:
     return LIBRARY
 
 
+def _already_in(graph: EngineGraph, patch: Patch) -> None:
+    """Raise NotApplicable when the engine already has the effect (a workbook written by ``--apply``)."""
+    have = [p.name for p in patch.params if p.name in graph.parameters]
+    if have:
+        raise NotApplicable(f"already in the engine (parameter {', '.join(have)})")
+
+
 def applicable(graph: EngineGraph, effects=None) -> tuple[list[tuple[Effect, Patch]], dict[str, str]]:
     """The effects that apply to ``graph`` with their null patches, and why the others do not."""
     roles = resolve_roles(graph)
     out, skipped = [], {}
     for eff in effects or LIBRARY:
         try:
-            out.append((eff, eff.build(graph, roles)))
+            patch = eff.build(graph, roles)
+            _already_in(graph, patch)
+            out.append((eff, patch))
         except NotApplicable as exc:
             skipped[eff.key] = str(exc)
     return out, skipped
@@ -510,6 +519,7 @@ def combined(graph: EngineGraph, effects=None) -> tuple[EngineGraph, list, dict[
     for eff in effects or LIBRARY:
         try:
             patch = eff.build(g, roles)
+            _already_in(g, patch)
         except NotApplicable as exc:
             skipped[eff.key] = str(exc)
             continue
