@@ -26,7 +26,6 @@ its per-evaluation time is a lower bound for the same assembly with an audit.
 
 from __future__ import annotations
 
-import math
 import sys
 import time
 from pathlib import Path

@@ -177,6 +177,22 @@ def batch_1000_noaudit(repeat):
 
 
 @case
+def sweep_1000_local(repeat):
+    # the same 1000 variants as batch_1000, as 4 tasks of 250 on a 2-worker LocalCluster (processes)
+    import numpy as np
+    from thermograph.compile import compile_graph
+    from thermograph.simulate.sweep import sweep
+    m = compile_graph(_viper())
+    vary = {"h_ambient": m.parameter("h_ambient") * np.linspace(0.8, 1.2, 40),
+            "eps_cooler": m.parameter("eps_cooler") * np.linspace(0.8, 1.2, 25)}
+    t = time.perf_counter()
+    res = sweep(m, vary, _schedule("anedc"), start=298.15, scheduler="local", n_workers=2, chunk=250)
+    wall = time.perf_counter() - t
+    return {"seconds": wall, "per_variant_s": wall / len(res.variants), "tasks": res.stats["tasks"],
+            "task_wall_s": res.stats["task_wall_s"], "closure_max": float(res.closure_relative.max())}
+
+
+@case
 def multi_cylinder(repeat):
     from thermograph.compile import compile_graph
     from thermograph.simulate import simulate
@@ -244,7 +260,7 @@ def synthetic_2000(repeat):
     return _synthetic(2000, repeat)
 
 
-SLOW = ("synthetic_2000", "batch_1000", "batch_1000_noaudit", "batch_100_each", "multi_cylinder")
+SLOW = ("synthetic_2000", "batch_1000", "batch_1000_noaudit", "batch_100_each", "sweep_1000_local", "multi_cylinder")
 
 
 def _child(name, repeat, cache):
@@ -286,7 +302,8 @@ def table(res: dict) -> str:
          + _g(r, "reference_warmup", "max_dT_K", "{:.3f}", " K") + " (warm-up), "
          + _g(r, "reference_anedc", "max_dT_K", "{:.3f}", " K") + " (aNEDC), both BDF rtol 1e-6", ""),
         ("ratio thermograph / reference, per RHS evaluation",
-         _g(r, "reference_anedc", "rhs_ratio", "{:.2f}") + f" ({_g(r, 'reference_anedc', 'rhs_us_thermograph', '{:.0f}')}"
+         _g(r, "reference_anedc", "rhs_ratio", "{:.2f}")
+         + f" ({_g(r, 'reference_anedc', 'rhs_us_thermograph', '{:.0f}')}"
          f" vs {_g(r, 'reference_anedc', 'rhs_us_reference', '{:.0f}')} us)", "<= 1.5"),
         ("ratio thermograph / reference, per aNEDC",
          _g(r, "reference_anedc", "cycle_ratio", "{:.2f}") + f" ({_g(r, 'reference_anedc', 'cycle_s_thermograph')}"
@@ -299,6 +316,10 @@ def table(res: dict) -> str:
                      f"{_g(r, name, 'steps', '{}')} steps", "1000 in 30 s" if B == 1000 else ""))
     rows.append(("batch of 1000, temperatures only (audit=False)", _g(r, "batch_1000_noaudit", "seconds", unit=" s")
                  + f", {_g(r, 'batch_1000_noaudit', 'per_variant_s', unit=' s')} per variant", "1000 in 30 s"))
+    rows.append(("sweep of the same 1000 on a 2-worker Dask LocalCluster (4 tasks of 250)",
+                 _g(r, "sweep_1000_local", "seconds", unit=" s")
+                 + f", {_g(r, 'sweep_1000_local', 'per_variant_s', unit=' s')}"
+                 " per variant", "1000 in 30 s"))
     rows.append(("batch of 100, every variant within tolerance (tolerance='each')",
                  _g(r, "batch_100_each", "seconds", unit=" s") + f", {_g(r, 'batch_100_each', 'steps', '{}')} steps",
                  ""))
