@@ -75,3 +75,23 @@ def test_friction_at_90C_everywhere_equals_the_physics_breakdown(model):
 def test_rubbing_friction_within_15_percent_of_thesis(warmup):
     rubbing = float(warmup.observables["FMEP:rubbing"][-1])
     assert rubbing == pytest.approx(56.0, rel=0.15)
+
+
+def test_multi_cylinder_engine_matches_the_single_cylinder_one(warmup):
+    # Thesis Section 3.3: the single-cylinder representation takes the cylinders as identical; the
+    # multi-cylinder structure (per-cylinder liners, pistons and head elements, per-bearing shells and
+    # journals, about 3x the states) differs only by heat shared between neighbours and the outboard
+    # ends' ambient areas, so a fully warm 2000 rev/min, 30 N m state must agree closely with it.
+    multi = compile_graph(viper_engine(cylinders="multi"))
+    assert multi.n > 3 * 30
+    sched = Schedule.from_cycle(get_cycle("fixed:2000:30:2400"))
+    sched.signals["T_amb"] = 293.15
+    r = simulate(multi, sched, start=293.15)
+    assert r.guard.closure_relative < 1e-6
+    for name in ("T:coolant", "T:sump", "T:bearing_film"):
+        assert float(r.observables[name][-1]) == pytest.approx(float(warmup.observables[name][-1]), abs=1.0), name
+    liners = [float(r.observables[f"T:liner_mid_c{i}"][-1]) for i in range(1, 5)]
+    assert float(np.mean(liners)) == pytest.approx(float(warmup.observables["T:liner_mid"][-1]), abs=1.5)
+    for group in ("rubbing", "total"):
+        assert float(r.observables[f"FMEP:{group}"][-1]) == pytest.approx(
+            float(warmup.observables[f"FMEP:{group}"][-1]), rel=0.02), group

@@ -27,8 +27,11 @@ so it appears as a row of the workbook.
 
 from __future__ import annotations
 
+import re
+
 import sympy as sp
 
+from thermograph.errors import GraphError
 from thermograph.graph import EngineGraph
 from thermograph.physics import coolant as coolant_props
 from thermograph.physics import oil as oil_props
@@ -44,6 +47,33 @@ def S(name: str) -> sp.Symbol:
 
 def T(node: str) -> sp.Symbol:
     return sp.Symbol(f"T_{node}", **R)
+
+
+def _each(L, role: str) -> list[str]:
+    """The structure's node(s) for ``role``: one in single mode, one per cylinder (``_c1`` ..) or main
+    bearing (``_b1`` ..) in multi mode (Section 3.3)."""
+    if role in L.nodes:
+        return [L.nodes[role]]
+    found = [L.nodes[k] for k in sorted(L.nodes) if re.fullmatch(rf"{re.escape(role)}_[cb]\d+", k)]
+    if not found:
+        raise GraphError(f"the structure has no element {role!r}", location=f"structure {role}")
+    return found
+
+
+def _mean_T(L, role: str) -> sp.Expr:
+    """Mean temperature of the ``role`` elements (the element itself in single mode). [K]"""
+    nodes = _each(L, role)
+    return T(nodes[0]) if len(nodes) == 1 else sp.Add(*[T(n) for n in nodes]) / len(nodes)
+
+
+def _spread(L, shares: dict) -> dict:
+    """Heat destinations ``{role: share}`` spread evenly over each role's elements."""
+    out = {}
+    for role, share in shares.items():
+        nodes = _each(L, role)
+        for n in nodes:
+            out[n] = out.get(n, 0) + (share if len(nodes) == 1 else share / len(nodes))
+    return out
 
 
 def _area_sum(surfaces) -> sp.Expr:
@@ -91,32 +121,35 @@ def add_local_friction(g: EngineGraph, L, valvetrain_oil_node: str, big_end_node
     P("N_cam_bearings", 10.0, "", "camshaft bearings (two camshafts, five each)", "DOHC I4 layout")
     P("frac_valvetrain_to_oil", 0.2, "", "share of valvetrain friction heat that goes to the oil", "thesis Section 4.2.3")
     nb, nv = S("NUM_BEARINGS"), S("NUM_VALVES")
-    T_head = (T(L.nodes["head_intake"]) + T(L.nodes["head_exhaust"])) / 2
-    liner = {L.nodes["liner_top"]: sp.Rational(1, 5), L.nodes["liner_mid"]: sp.Rational(3, 5),
-             L.nodes["liner_bottom"]: sp.Rational(1, 5)}
+    # multi mode: viscosity at the mean of the cylinders' elements, heat spread evenly over them; the
+    # viscosity_node named is then the first cylinder's
+    T_head = (_mean_T(L, "head_intake") + _mean_T(L, "head_exhaust")) / 2
+    liner = _spread(L, {"liner_top": sp.Rational(1, 5), "liner_mid": sp.Rational(3, 5),
+                        "liner_bottom": sp.Rational(1, 5)})
     vt_oil = S("frac_valvetrain_to_oil")
-    vt_heat = {valvetrain_oil_node: vt_oil, L.nodes["cam_carrier"]: 1 - vt_oil}
-    film, Tl, Ts = "bearing_film", T(L.nodes["liner_mid"]), T("sump")
+    vt_heat = {valvetrain_oil_node: vt_oil, **_spread(L, {"cam_carrier": 1 - vt_oil})}
+    film, Tl, Ts = "bearing_film", _mean_T(L, "liner_mid"), T("sump")
+    liner_mid, head_intake = _each(L, "liner_mid")[0], _each(L, "head_intake")[0]
     terms = [
         ("crank_seals", "crankshaft", call("crankshaft_seal_fmep", S("BRG_DIA"), B, St, nc), None,
-         {L.nodes["crankcase_lower"]: 1}, "boundary"),
+         _spread(L, {"crankcase_lower": 1}), "boundary"),
         ("main_bearings", "crankshaft", call("crankshaft_main_bearing_fmep", Nf, S("BRG_DIA"), S("BRG_LEN"), nb, B, St, nc)
          * visc_factor(T(film), 1), film, {film: 1}, "hydrodynamic"),
         ("turbulent_dissipation", "crankshaft", call("crankshaft_turbulent_dissipation_fmep", Nf, S("BRG_DIA"), nb, nc),
          None, {film: 1}, "turbulent"),
         ("piston_skirt", "reciprocating", call("piston_skirt_fmep", Nf, B, St) * visc_factor(Tl, sp.Rational(1, 2)),
-         L.nodes["liner_mid"], liner, "hydrodynamic"),
+         liner_mid, liner, "hydrodynamic"),
         ("piston_rings", "reciprocating", call("piston_ring_fmep", Nf, B) * visc_factor(Tl, sp.Rational(1, 2)),
-         L.nodes["liner_mid"], liner, "hydrodynamic"),
+         liner_mid, liner, "hydrodynamic"),
         ("big_ends", "reciprocating", call("big_end_bearing_fmep", Nf, S("CRANKPIN_DIA"), S("CRANKPIN_LEN"), nc, B, St, nc)
          * visc_factor(T(film), 1), film, {big_end_node: 1}, "hydrodynamic"),
         ("cam_seals", "valvetrain", call("camshaft_seal_fmep"), None, vt_heat, "boundary"),
         ("cam_bearings", "valvetrain", call("cam_bearing_fmep", Nf, S("N_cam_bearings"), B, St, nc)
-         * visc_factor(T_head, 1), L.nodes["head_intake"], vt_heat, "hydrodynamic"),
+         * visc_factor(T_head, 1), head_intake, vt_heat, "hydrodynamic"),
         ("flat_follower", "valvetrain", call("flat_follower_fmep", Nf, nv, St, nc), None, vt_heat, "mixed"),
         ("oscillating_hydrodynamic", "valvetrain", call("oscillating_hydrodynamic_fmep", Nf, S("MAX_VALVE_LIFT"), nv,
                                                         B, St, nc) * visc_factor(T_head, 1),
-         L.nodes["head_intake"], vt_heat, "hydrodynamic"),
+         head_intake, vt_heat, "hydrodynamic"),
         ("oscillating_mixed", "valvetrain", call("oscillating_mixed_fmep", Nf, S("MAX_VALVE_LIFT"), nv, St, nc), None,
          vt_heat, "mixed"),
         ("coolant_pump", "auxiliary", call("coolant_pump_fmep", Nf), None, {"coolant": 1}, "drive"),
@@ -221,8 +254,11 @@ def add_viper_oil_circuit(g: EngineGraph, L) -> dict:
         g.convection(f"mist_{node}", node, "crankcase_mist", area=area, h=S("h_mist"), group="oil")
     for node, area in L.surfaces["sump_oil"]:
         g.convection(f"sump_oil_{node}", "sump", node, area=area, h=S("h_oil_pan"), group="oil")
-    g.resistance("film_to_shell", "bearing_film", L.nodes["bearing_shell"], S("R_film_metal") / nb, group="oil")
-    g.resistance("film_to_journal", "bearing_film", L.nodes["journal"], S("R_film_metal") / nb, group="oil")
+    for role, name in (("bearing_shell", "film_to_shell"), ("journal", "film_to_journal")):
+        metal = _each(L, role)  # one lumped element, or one per main bearing (multi mode)
+        for n in metal:
+            g.resistance(name if len(metal) == 1 else f"{name}_{n}", "bearing_film", n,
+                         S("R_film_metal") / nb * len(metal), group="oil")
     g.exchanger("oil_cooler", "filter_cooler", "coolant", S("eps_cooler"), mdot_b=S("m_coolant_cooler"), group="oil")
 
     # piston cooling jets on the piston underside (Easter et al., Eq. 5.11), properties at the gallery oil
