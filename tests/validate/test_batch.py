@@ -85,6 +85,20 @@ def test_extra_variants_of_the_first_run_equal_later_runs(setup):
     assert np.allclose(b2.extra_outputs["FMEP:total"][1] - b2.base["FMEP:total"], 5.0, atol=1e-6)
 
 
+def test_a_variant_that_cannot_be_integrated_changes_nothing(setup):
+    # heat of 1e305 W drives the temperatures to infinity (SimulationError inside the block): the other columns
+    # are still integrated exactly, the bad one reproduces the base and is named in ``failed``
+    *_, grid, batch = setup
+    bad = Variant(heat=[("sump", None, np.full(grid.size, 1e305))], label="runaway")
+    good = Variant({"k_mist": 3.0})
+    out = batch.run([good, bad])
+    alone = batch.run([good])
+    for o in OUT:
+        assert np.allclose(out[o][0], alone[o][0], atol=1e-9), o
+        assert np.allclose(out[o][1], batch.base[o], atol=1e-9), o
+    assert "runaway" in batch.failed
+
+
 def test_grid_must_be_uniform(setup):
     _, model, sched, _, _ = setup
     with pytest.raises(SimulationError, match="uniform"):

@@ -143,13 +143,20 @@ class Batch:
         if missing:
             raise SimulationError(f"the model has no output {', '.join(missing)}")
         extra = list(extra)
-        first = self._integrate([Variant()] + extra[: BLOCK - 1])
+        #: labels of variants that could not be integrated (their outputs are the base's: they explain nothing)
+        self.failed: list[str] = []
+        try:
+            first = self._integrate([Variant()] + extra[: BLOCK - 1])
+            done = BLOCK - 1
+        except SimulationError:  # one of the extra columns: the base alone, the extras with run()'s fallback
+            first = self._integrate([Variant()])
+            done = 0
         self.defect = {o: ref[o] - first[o][0] for o in self.outputs}
         self.base = {o: np.asarray(ref[o], dtype=float) for o in self.outputs}
         self.extra_outputs = {o: first[o][1:] + self.defect[o] for o in self.outputs}
-        self._add_fmep(self.extra_outputs, extra[: BLOCK - 1])
-        if len(extra) >= BLOCK:
-            more = self.run(extra[BLOCK - 1:])
+        self._add_fmep(self.extra_outputs, extra[:done])
+        if len(extra) > done:
+            more = self.run(extra[done:])
             self.extra_outputs = {o: np.vstack([self.extra_outputs[o], more[o]]) for o in self.outputs}
 
     # ------------------------------------------------------------------ parameters
@@ -174,11 +181,29 @@ class Batch:
         out = {o: np.empty((len(variants), self.t.size)) for o in self.outputs}
         for b0 in range(0, len(variants), BLOCK):
             block = variants[b0:b0 + BLOCK]
-            res = self._integrate(block)
+            res = self._integrate_robust(block)
             for o in self.outputs:
                 out[o][b0:b0 + len(block)] = res[o] + self.defect[o]
         self._add_fmep(out, variants)
         return out
+
+    def _integrate_robust(self, variants: list[Variant]) -> dict[str, np.ndarray]:
+        """:meth:`_integrate`, halving a block that fails until the failing variants are found.
+
+        A variant that cannot be integrated (a screening step that makes a film balance
+        unsolvable, temperatures that run away) gets the base outputs before the defect
+        correction, so it changes nothing and explains nothing; its label is kept in
+        ``failed``. One bad column must not stop the diagnosis of all the others.
+        """
+        try:
+            return self._integrate(variants)
+        except SimulationError:
+            if len(variants) == 1:
+                self.failed.append(variants[0].label or repr(variants[0].values))
+                return {o: (self.base[o] - self.defect[o])[None, :].copy() for o in self.outputs}
+            half = len(variants) // 2
+            a, b = self._integrate_robust(variants[:half]), self._integrate_robust(variants[half:])
+            return {o: np.vstack([a[o], b[o]]) for o in self.outputs}
 
     def _add_fmep(self, out: dict, variants: list[Variant]) -> None:
         """Add each variant's extra FMEP [kPa] to the FMEP outputs (rows of ``out`` in the order of ``variants``)."""

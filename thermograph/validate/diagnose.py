@@ -196,6 +196,9 @@ def diagnose(graph, meas: Measurements, cycle=None, start=None, effects=None, ge
     n = int(data.mask().sum())
     if shortlist:
         nodes = sorted(model.states, key=lambda nd: screened[probes[nd].key][1])[:NODE_SHORTLIST]
+        # a measured node is always searched: its thermocouple (and its nodal energy residual) sees the heat there
+        # first, while a constant heat probe may favour an unmeasured neighbour (the oil pan for the sump oil)
+        nodes += [s[2:] for s in data.signals if s.startswith("T:") and s[2:] in model.states and s[2:] not in nodes]
         for node in nodes:
             singles["heat"][node] = [GenericHeat(node, [d], "") for d in heat_drivers(model, run, node, nulls)]
         screened.update(screen([c for v in singles["heat"].values() for c in v], ev))
