@@ -87,7 +87,8 @@ def main(argv=None) -> int:
     graph = read_workbook(args.workbook)
     ctx = StudyContext(graph, progress=lambda text: print(f"  {text}", file=sys.stderr))
     t0 = time.perf_counter()
-    results = run_study("all", graph, out / "studies", ctx=ctx)
+    from thermograph.report.study_page import write_study
+    results = run_study("all", graph, out / "studies", ctx=ctx, writer=write_study)
     seconds = time.perf_counter() - t0
     rows = comparison_rows(results)
     meta = {"engine": graph.name, "workbook": str(Path(args.workbook).resolve().relative_to(ROOT))

@@ -186,7 +186,8 @@ def cmd_study(args) -> int:
     say = None if args.quiet else (lambda text: print(f"thermograph: study run: {text}", file=sys.stderr))
     import time
     t0 = time.perf_counter()
-    results = run_study(args.name, graph, Path(args.out), progress=say)
+    from thermograph.report.study_page import write_study
+    results = run_study(args.name, graph, Path(args.out), progress=say, writer=write_study)
     results = results if isinstance(results, list) else [results]
     for r in results:
         print(f"{r.name}: {r.verdict}")

@@ -9,6 +9,7 @@ from markupsafe import escape
 from thermograph.cli import main
 from thermograph.engine.demo import demo_engine
 from thermograph.errors import GraphError, ThermographError
+from thermograph.report.study_page import write_study
 from thermograph.studies import STUDIES, run_study
 from thermograph.studies.oil_heating import heater_run, oil_balance
 from thermograph.studies.runner import StudyContext
@@ -30,7 +31,7 @@ def demo_results(demo_fuel, tmp_path_factory):
     for name in STUDIES:
         if name in NEEDS_A_COOLER:
             continue
-        results[name] = run_study(name, demo_fuel, out / name, ctx=ctx)
+        results[name] = run_study(name, demo_fuel, out / name, ctx=ctx, writer=write_study)
     return out, results
 
 
@@ -120,7 +121,7 @@ def test_all_runs_what_it_can_and_names_what_it_cannot(tmp_path):
     g = demo_with_fuel()
     del g.links["oil_cooler"]
     with pytest.raises(ThermographError, match=r"1 of 9 studies could not run: cooler-effectiveness .*no oil cooler"):
-        run_study("all", g, tmp_path, ctx=StudyContext(g, t_end=30.0))
+        run_study("all", g, tmp_path, ctx=StudyContext(g, t_end=30.0), writer=write_study)
     written = {p.parent.name for p in tmp_path.glob("*/study.json")}
     assert written == set(STUDIES) - {"cooler-effectiveness"}
 

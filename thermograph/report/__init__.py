@@ -3,8 +3,8 @@
 Reads results (:class:`thermograph.simulate.Result`) and summaries only.
 
 - :mod:`~thermograph.report.summary` ``engine_summary(result, cycle, start)``: the numbers of a run;
-  :mod:`~thermograph.report.balances`, :mod:`~thermograph.report.energy_groups`,
-  :mod:`~thermograph.report.heat_paths` compute them from the solver's energy integrals.
+  :mod:`~thermograph.simulate.balances`, :mod:`~thermograph.report.energy_groups`,
+  :mod:`~thermograph.simulate.heat_paths` compute them from the solver's energy integrals.
 - :mod:`~thermograph.report.html` ``write_run_report(path, result, summary)``: ``report.html``
   (template ``templates/report.html.j2``; plots :mod:`~thermograph.report.plots`,
   :mod:`~thermograph.report.graph_drawing`; equations :mod:`~thermograph.report.equations`,

@@ -14,7 +14,7 @@ cancels and is not listed. Energies in kJ.
 
 from __future__ import annotations
 
-from thermograph.report.balances import Term, group_of
+from thermograph.simulate.balances import Term, group_of
 
 
 def _label(node) -> str:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import sympy as sp
 
 from thermograph.compile.inspect import balance, balance_text
-from thermograph.report.balances import Term
+from thermograph.simulate.balances import Term
 from thermograph.report.mathml import to_mathml
 
 #: MathML longer than this is left out (the text form is always there). [characters]
@@ -33,7 +33,7 @@ def node_equations(result, terms: list[Term] | None = None, nodes=None) -> list[
     result
         A finished run.
     terms
-        Its balance terms (:func:`~thermograph.report.balances.node_terms`), for the energy of each term.
+        Its balance terms (:func:`~thermograph.simulate.balances.node_terms`), for the energy of each term.
     nodes
         Node names (default: every state, then every algebraic node, in the model's order).
     """

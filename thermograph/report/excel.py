@@ -88,7 +88,7 @@ def workbook_context(result, summary: dict, equations: list[dict] | None = None)
     ``key_temperature_headers``, ``fmep_group_headers``, ``equations`` (one row per term),
     ``parameters``, ``notes``. Number cells are dicts with ``value``, ``unit``, ``key``, ``text``.
     """
-    from thermograph.report.balances import node_terms
+    from thermograph.simulate.balances import node_terms
     from thermograph.report.equations import node_equations
     s = summary
     if equations is None:

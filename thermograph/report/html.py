@@ -16,9 +16,9 @@ import numpy as np
 from markupsafe import Markup
 
 from thermograph.report import tables
-from thermograph.report.balances import group_of, node_terms
+from thermograph.simulate.balances import group_of, node_terms
 from thermograph.report.files import atomic_write_text
-from thermograph.report.heat_paths import CARRIED_BY_OIL, film_heat_destinations, oil_heat_sources
+from thermograph.simulate.heat_paths import CARRIED_BY_OIL, film_heat_destinations, oil_heat_sources
 
 KELVIN = 273.15
 

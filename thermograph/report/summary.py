@@ -5,7 +5,7 @@ and Excel reports show comes from this document, so the three agree.
 
 Cycle energies [kJ] come from the solver's exact energy integrals where the
 thermal network has them (friction work, heat to the coolant and the ambient,
-the node-group audit; see :mod:`thermograph.report.balances`) and from the
+the node-group audit; see :mod:`thermograph.simulate.balances`) and from the
 trapezoidal rule on the output samples for engine-level signals the network
 does not integrate (brake work from the inputs ``N`` [rev/min] and ``torque``
 [N m]; fuel, pumping and exhaust from the signals ``fuel`` [g/s] and
@@ -30,9 +30,9 @@ import math
 import numpy as np
 
 from thermograph.graph.elements import FRICTION_GROUPS
-from thermograph.report.balances import friction_work, group_of, node_terms
+from thermograph.simulate.balances import friction_work, group_of, node_terms
 from thermograph.report.energy_groups import group_audit
-from thermograph.report.heat_paths import film_heat_destinations, oil_heat_sources
+from thermograph.simulate.heat_paths import film_heat_destinations, oil_heat_sources
 
 KELVIN = 273.15
 #: Friction groups that make up the rubbing friction (DESIGN.md, timeseries columns).

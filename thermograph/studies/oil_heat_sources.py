@@ -53,7 +53,7 @@ def category(g, node: str, kind: str, element: str, sump: str) -> str:
 
 def heat_sources(d) -> dict[str, float]:
     """Net heat into the oil over the run by category [J]."""
-    from thermograph.report.balances import node_terms
+    from thermograph.simulate.balances import node_terms
     g = d.result.model.graph
     oil = set(oil_nodes(g))
     sump = bulk_oil_node(g)

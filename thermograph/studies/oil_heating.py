@@ -37,8 +37,8 @@ def _row(q, v, u):
 
 def oil_balance(d) -> dict:
     """The oil group's cycle balance [J]: heat in by label, storage, and closure."""
-    from thermograph.report.balances import node_terms
-    from thermograph.report.heat_paths import oil_heat_sources
+    from thermograph.simulate.balances import node_terms
+    from thermograph.simulate.heat_paths import oil_heat_sources
     oil = oil_heat_sources(d.result, node_terms(d.result))
     heat_in, storage = oil["in"] * 1e3, oil["storage"] * 1e3
     scale = max(abs(heat_in), abs(storage), sum(abs(v) for v in oil["terms"].values()) * 1e3, 1.0)

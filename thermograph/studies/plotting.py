@@ -1,56 +1,43 @@
-"""The studies' plots as SVG text, in the report style (thermograph.report.plots, matplotlib without pyplot)."""
+"""The plots a study asks for, as descriptions; the report layer draws them.
+
+A study states what to plot (:class:`Plot`: which kind of chart and its data);
+:mod:`thermograph.report.study_plots` turns each into SVG when the study's
+outputs are written, so this layer does no drawing (DESIGN.md: studies sit
+below report).
+"""
 
 from __future__ import annotations
 
-import matplotlib as mpl
-import numpy as np
-
-from thermograph.report import plots as rp
+from dataclasses import dataclass, field
 
 
-def time_lines(t, series: dict, ylabel: str, title: str = "", phases=(), extra: dict | None = None) -> str:
+@dataclass(frozen=True)
+class Plot:
+    """One chart: ``kind`` names a function of :mod:`thermograph.report.study_plots`, called with ``args``
+    and ``kwargs``."""
+
+    kind: str
+    args: tuple = ()
+    kwargs: dict = field(default_factory=dict)
+
+
+def time_lines(t, series: dict, ylabel: str, title: str = "", phases=(), extra: dict | None = None) -> Plot:
     """Signals against time [s]; ``extra`` adds {label: (time, values)} on their own time bases."""
-    if not extra:
-        return rp.time_lines(np.asarray(t), {k: np.asarray(v) for k, v in series.items()}, ylabel, title,
-                             phases=phases)
-    lines = {k: (np.asarray(t), np.asarray(v)) for k, v in series.items()}
-    lines.update({k: (np.asarray(a), np.asarray(b)) for k, (a, b) in extra.items()})
-    return xy_lines(lines, "time [s]", ylabel, title)
+    return Plot("time_lines", (t, series, ylabel, title), {"phases": phases, "extra": extra})
 
 
-def cumulative_lines(t, series: dict, ylabel: str, title: str = "", extra: dict | None = None) -> str:
+def cumulative_lines(t, series: dict, ylabel: str, title: str = "", extra: dict | None = None) -> Plot:
     """Cumulative integrals of rates against time (fuel [g/s] -> [g])."""
-    def cum(tt, y):
-        tt, y = np.asarray(tt), np.asarray(y)
-        out = np.zeros(len(tt))
-        out[1:] = np.cumsum(0.5 * (y[1:] + y[:-1]) * np.diff(tt))
-        return out
-    lines = {k: (np.asarray(t), cum(t, v)) for k, v in series.items()}
-    lines.update({k: (np.asarray(a), cum(a, b)) for k, (a, b) in (extra or {}).items()})
-    return xy_lines(lines, "time [s]", ylabel, title)
+    return Plot("cumulative_lines", (t, series, ylabel, title), {"extra": extra})
 
 
 def xy_lines(lines: dict, xlabel: str, ylabel: str, title: str = "", markers: bool = False,
-             hline: float | None = None, from_zero: bool = False) -> str:
+             hline: float | None = None, from_zero: bool = False) -> Plot:
     """Lines of {label: (x, y)}."""
-    with mpl.rc_context(rp.RC):
-        fig = rp.figure()
-        ax = fig.add_subplot()
-        col = rp.palette(list(lines))
-        for name, (x, y) in lines.items():
-            xx, yy = rp.thin(np.asarray(x, float), np.asarray(y, float))
-            ax.plot(xx, yy, lw=1.4, color=col[name], label=name, marker="o" if markers else None, ms=4)
-        if hline is not None:
-            ax.axhline(hline, color="#777777", lw=0.8, ls="--")
-        ax.set_xlabel(xlabel)
-        ax.set_ylabel(ylabel)
-        if from_zero:
-            ax.set_ylim(bottom=0)
-        if title:
-            ax.set_title(title)
-        ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=8)
-        return rp.to_svg(fig)
+    return Plot("xy_lines", (lines, xlabel, ylabel, title), {"markers": markers, "hline": hline,
+                                                                "from_zero": from_zero})
 
 
-def bars(values: dict, xlabel: str, title: str = "") -> str:
-    return rp.bars(values, xlabel, title)
+def bars(values: dict, xlabel: str, title: str = "") -> Plot:
+    """Horizontal bars of {label: value}."""
+    return Plot("bars", (values, xlabel, title))

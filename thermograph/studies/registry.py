@@ -20,8 +20,13 @@ def study_names() -> list[str]:
 
 
 def run_study(name: str, graph, out=None, ctx: StudyContext | None = None, t_end: float | None = None,
-              progress=None):
-    """Run study ``name`` (or ``all``) on ``graph``; write its outputs into ``out`` (``out/<name>`` for all).
+              progress=None, writer=None):
+    """Run study ``name`` (or ``all``) on ``graph``; with ``out``, ``writer(result, folder, engine_name)`` writes
+    its outputs into ``out`` (``out/<name>`` for all) as each study finishes.
+
+    The writer comes from the caller (the command line passes
+    :func:`thermograph.report.study_page.write_study`): drawing and pages belong to the report
+    layer, above this one.
 
     Returns the :class:`~thermograph.studies.runner.StudyResult` (a list of them for ``all``). With ``all``,
     a study the engine lacks the parts for does not stop the others: they run, and one
@@ -33,7 +38,7 @@ def run_study(name: str, graph, out=None, ctx: StudyContext | None = None, t_end
         results, failed = [], []
         for n in STUDIES:
             try:
-                results.append(run_study(n, graph, None if out is None else Path(out) / n, ctx))
+                results.append(run_study(n, graph, None if out is None else Path(out) / n, ctx, writer=writer))
             except ThermographError as exc:
                 failed.append(f"{n} ({exc})")
         if failed:
@@ -44,6 +49,7 @@ def run_study(name: str, graph, out=None, ctx: StudyContext | None = None, t_end
         raise ThermographError(f"unknown study {name!r}: expected one of {', '.join(STUDIES)} or all")
     result = STUDIES[name](ctx)
     if out is not None:
-        from thermograph.studies.page import write_study
-        write_study(result, out, graph.name)
+        if writer is None:
+            raise ThermographError("run_study(out=...) needs a writer, e.g. thermograph.report.study_page.write_study")
+        writer(result, out, graph.name)
     return result

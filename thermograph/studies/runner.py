@@ -204,7 +204,7 @@ class StudyContext:
 
 def digest(result, label: str = "") -> RunDigest:
     """Fuel [g] and friction work [J] by term and group of a run."""
-    from thermograph.report.balances import friction_work
+    from thermograph.simulate.balances import friction_work
     obs = result.observables
     t = result.time
     fuel = float(np.trapezoid(obs["fuel"], t)) if "fuel" in obs and len(t) > 1 else float("nan")

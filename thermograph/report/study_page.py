@@ -1,8 +1,9 @@
 """Writing a study's outputs: ``study.json``, ``table.csv``, one SVG per plot and ``study.html``.
 
 Every file is written atomically (temporary file, then rename). The page is the
-Jinja template ``templates/study.html.j2`` (autoescaped; only the SVG this
-package generates is inserted as markup).
+Jinja template ``templates/study.html.j2`` (autoescaped; only the SVG drawn by
+:mod:`thermograph.report.study_plots` from the study's plot descriptions is
+inserted as markup).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from markupsafe import Markup
 
 from thermograph.report.files import atomic_write_text, write_json
 from thermograph.report.html import environment
+from thermograph.report.study_plots import render as draw
 from thermograph.report.tables import fmt
 
 
@@ -27,12 +29,13 @@ def table_csv(columns, rows) -> str:
     return buf.getvalue()
 
 
-def render(result, engine: str = "") -> str:
+def render(result, engine: str = "", svgs: dict | None = None) -> str:
+    svgs = {k: draw(v) for k, v in result.plots.items()} if svgs is None else svgs
     env = environment()
     env.filters["cell"] = lambda v: fmt(v) if not isinstance(v, float) else (f"{v:.4g}" if v == v else "—")
     return env.get_template("study.html.j2").render(
         study=result, engine=engine, rows=result.rows, columns=list(result.table[0]), table=list(result.table[1]),
-        plots={k: Markup(v) for k, v in result.plots.items()})
+        plots={k: Markup(v) for k, v in svgs.items()})
 
 
 def write_study(result, out, engine: str = "") -> Path:
@@ -43,7 +46,8 @@ def write_study(result, out, engine: str = "") -> Path:
     doc["engine"] = engine
     write_json(out / "study.json", doc)
     atomic_write_text(out / "table.csv", table_csv(*result.table))
-    for stem, svg in result.plots.items():
+    svgs = {stem: draw(plot) for stem, plot in result.plots.items()}
+    for stem, svg in svgs.items():
         atomic_write_text(out / f"{stem}.svg", svg)
-    atomic_write_text(out / "study.html", render(result, engine))
+    atomic_write_text(out / "study.html", render(result, engine, svgs))
     return out

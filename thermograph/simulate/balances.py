@@ -1,8 +1,8 @@
 """Every term of every node balance of a run, as power [W] and cumulative energy [J] over time.
 
-The reports break the energy audit down by node, by node group, for the oil
-and for the bearing films. They all read the terms built here, so a number
-that appears in two sections is the same number.
+The reports (by node, by node group, for the oil and for the bearing films)
+and the studies all read the terms built here, so a number that appears in two
+places is the same number.
 
 Exactness: links, heat sources and friction dissipation are integrated by the
 solver itself (``Result.E``), so their cycle energies are exact. The share of a

@@ -12,14 +12,14 @@ friction heat generated in them and its destinations, heat conducted to each
 neighbouring node group (shell, journal) and heat carried away by the oil
 (``m c_p (T_o - T_i)``). A film has no heat capacity, so generation equals the
 sum of destinations at every instant; the oil's share is computed as that
-difference of exact integrals (:func:`~thermograph.report.balances.algebraic_flow_energy`).
+difference of exact integrals (:func:`~thermograph.simulate.balances.algebraic_flow_energy`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from thermograph.report.balances import Term, algebraic_flow_energy, cumulative, group_of
+from thermograph.simulate.balances import Term, algebraic_flow_energy, cumulative, group_of
 
 #: Label of heat carried out of the films by their oil flow.
 CARRIED_BY_OIL = "carried away by the oil"
