@@ -1,7 +1,7 @@
 """Bad measurement files: every error names the file and the line and/or column, through the reader and the CLI.
 
-The reader (thermograph/validate/measurements.py) belongs to the validate layer; cases it fails are
-strict xfails with the reason, for its owner.
+The reader is thermograph/validate/measurements.py; .xlsx files pass the zip checks of the engine
+reader (sheets.workbook.check_archive) before openpyxl.
 """
 
 import re
@@ -60,8 +60,8 @@ CASES = [
     ("non-numeric cell", "m.csv", "time_s,T:coolant\n0,20\n1,2o.5\n",
      r" line 3, column B \(T:coolant\): '2o.5' is not a number"),
     ("binary junk", "m.csv", bytes(range(256)) * 4, r": the file is not UTF-8 text"),
-    ("corrupt xlsx", "m.xlsx", b"PK\x03\x04 not really a zip" * 8, r": cannot read the workbook"),
-    ("empty xlsx", "m.xlsx", b"", r": cannot read the workbook"),
+    ("corrupt xlsx", "m.xlsx", b"PK\x03\x04 not really a zip" * 8, r": not a readable \.xlsx workbook"),
+    ("empty xlsx", "m.xlsx", b"", r": not a readable \.xlsx workbook"),
 ]
 
 
@@ -96,10 +96,6 @@ def test_bad_measurement_file_through_the_cli(tmp_path, capsys, case):
     assert not out.exists() or not any(out.iterdir())  # nothing written
 
 
-@pytest.mark.xfail(strict=True, reason="validate/measurements.py opens a measurement .xlsx with openpyxl without "
-                                       "checking its zip directory first: a small file that inflates hugely is "
-                                       "inflated; sheets.workbook.check_archive(path, MeasurementError) before "
-                                       "openpyxl would refuse it as the engine reader does")
 def test_measurement_xlsx_zip_bomb_is_refused_before_inflating(tmp_path, monkeypatch):
     # [Content_Types].xml of 32 MiB of zeros (about 32 KiB deflated, 1000:1): openpyxl reads it whole
     path = tmp_path / "bomb.xlsx"

@@ -90,8 +90,6 @@ def test_a_writer_replaces_the_file_whole(tmp_path, run, name):
     assert sorted(p.name for p in tmp_path.iterdir()) == [name]
 
 
-@pytest.mark.xfail(strict=True, reason="validate/measurements.py Measurements.to_csv (used by the synthetic "
-                                       "measurement tool) writes the file in place with Path.write_text")
 def test_measurement_writer_is_atomic(tmp_path, monkeypatch):
     import numpy as np
     from thermograph.validate.measurements import Measurements

@@ -10,9 +10,7 @@ writes a graph back (read -> write -> read gives the same fingerprint).
 from __future__ import annotations
 
 import math
-import os
 import re
-import tempfile
 import zipfile
 import zlib
 from pathlib import Path
@@ -20,6 +18,7 @@ from pathlib import Path
 import sympy as sp
 
 from thermograph.errors import ExpressionError, GraphError, WorkbookError
+from thermograph.files import atomic_save_workbook
 from thermograph.graph import EngineGraph
 from thermograph.graph.model import STANDARD_INPUTS, valid_name
 from thermograph.sheets import schema
@@ -857,19 +856,7 @@ def _check_names(graph: EngineGraph, path: Path):
 
 def save_atomic(wb, path: Path) -> Path:
     """Save an openpyxl workbook to a temporary file next to ``path``, then rename."""
-    fd, tmp = tempfile.mkstemp(suffix=".xlsx", dir=path.parent or ".")
-    os.close(fd)
-    try:
-        wb.save(tmp)
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)  # mkstemp makes 0600 files; a workbook gets the user's usual mode
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    return atomic_save_workbook(wb, path)
 
 
 __all__ = ["read_workbook", "write_workbook", "build_workbook", "save_atomic", "check_archive"]

@@ -28,6 +28,8 @@ from pathlib import Path
 import numpy as np
 
 from thermograph.errors import MeasurementError
+from thermograph.files import atomic_write_text
+from thermograph.sheets.workbook import check_archive
 
 KELVIN = 273.15
 TIME_NAMES = ("time_s", "time", "t", "t_s", "time_sec", "seconds")
@@ -151,8 +153,7 @@ class Measurements:
                 v = col[i]
                 cells.append("" if not math.isfinite(v) else f"{v - off:.8g}")
             lines.append(",".join(cells))
-        path.write_text("\n".join(lines) + "\n", encoding="utf-8")
-        return path
+        return atomic_write_text(path, "\n".join(lines) + "\n")
 
 
 # ----------------------------------------------------------------------------------------- names
@@ -261,6 +262,8 @@ def _rows_csv(path: Path):
 
 
 def _rows_xlsx(path: Path):
+    # the zip directory and inflated sizes are checked before openpyxl, which inflates whole members
+    check_archive(path, MeasurementError)
     try:
         import openpyxl
         wb = openpyxl.load_workbook(path, read_only=True, data_only=True)

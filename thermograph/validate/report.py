@@ -12,8 +12,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import jinja2
@@ -21,6 +19,7 @@ import numpy as np
 from markupsafe import Markup
 
 from thermograph.errors import ThermographError
+from thermograph.files import atomic_write_text
 from thermograph.validate import svg
 from thermograph.validate.compare import Comparison, metrics_document
 
@@ -47,22 +46,10 @@ def _clean(x):
 
 
 def atomic_write(path, text: str) -> Path:
-    """Write text through a temporary file and a rename (no half-written outputs)."""
+    """Write text through a temporary file and a rename (no half-written outputs), creating the folder."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    return atomic_write_text(path, text)
 
 
 def write_json(path, doc) -> Path:
