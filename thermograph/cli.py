@@ -23,30 +23,11 @@ _ITEM_LOCATION = re.compile(r"^(node|link|flow|source|friction|parameter|signal|
 
 
 def load_graph(source: str):
-    """An engine graph from a workbook path or the name of a shipped engine (``viper``, ``demo``)."""
-    if source == "demo":
-        from thermograph.engine.demo import demo_engine
-        return demo_engine()
-    if source == "viper":
-        from thermograph.engine.viper import viper_engine
-        return viper_engine()
-    if source == "cvh":
-        from thermograph.engine.cvh import cvh_engine
-        return cvh_engine()
-    path = Path(source)
-    if path.suffix.lower() in (".xlsx", ".xlsm"):
-        if not path.exists():
-            raise ThermographError("no such workbook", location=str(path))
-        try:
-            from thermograph.sheets.workbook import read_workbook
-        except ImportError:
-            raise ThermographError("reading engine workbooks is not available in this version yet; "
-                                   "use the shipped example 'demo'", location=str(path)) from None
-        graph = read_workbook(path)
-        _CELLS.update(graph.metadata.get("cells", {}))
-        return graph
-    raise ThermographError("expected an engine workbook (.xlsx) or the name of a shipped engine (viper, cvh, demo)",
-                           location=source)
+    """An engine graph from a workbook path or the name of a shipped engine (``viper``, ``cvh``, ``demo``)."""
+    from thermograph.engine.sources import load_engine
+    graph = load_engine(source)
+    _CELLS.update(graph.metadata.get("cells", {}))  # where each Operating item sits, for error messages
+    return graph
 
 
 def _schedule(model, cycle_spec: str, start: str, ambient_degC: float = DEFAULT_AMBIENT_DEGC,

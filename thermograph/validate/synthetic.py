@@ -270,8 +270,8 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", required=True)
     args = ap.parse_args(argv)
-    from thermograph.cli import load_graph
-    g = load_graph(args.engine)
+    from thermograph.engine.sources import load_engine
+    g = load_engine(args.engine)
     case = Case(args.hidden, _parse_values(args.values), args.cycle, tuple(args.signals.split(",")), args.seed)
     m = synthesize(g, case)
     m.source = ""
