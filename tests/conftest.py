@@ -18,3 +18,9 @@ def _private_cache(tmp_path_factory):
         os.environ.pop("THERMOGRAPH_CACHE", None)
     else:
         os.environ["THERMOGRAPH_CACHE"] = old
+
+
+def pytest_configure(config):
+    # registered here so that a test anywhere may carry them (``pytest -m "browser or office"``)
+    config.addinivalue_line("markers", "browser: renders pages in headless Chromium (apt-get install chromium)")
+    config.addinivalue_line("markers", "office: converts workbooks with LibreOffice (apt-get install libreoffice-calc)")
