@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+from thermograph.files import atomic_write_text
 
 KELVIN = 273.15
 #: Physical bounds every run is checked against (Issue: reliability).
@@ -91,20 +91,7 @@ class Result:
 
     def to_csv(self, path) -> Path:
         """Write the frame as CSV atomically (temporary file, then rename)."""
-        path = Path(path)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        os.close(fd)
-        try:
-            self.frame().to_csv(tmp, index=False, float_format="%.10g")
-            mask = os.umask(0)
-            os.umask(mask)
-            os.chmod(tmp, 0o666 & ~mask)
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
-        return path
+        return atomic_write_text(path, self.frame().to_csv(index=False, float_format="%.10g"))
 
     def final_temperatures(self) -> dict[str, float]:
         """Last temperature of every node [degC]."""

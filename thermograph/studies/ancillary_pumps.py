@@ -16,8 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from thermograph.studies.plotting import time_lines
-from thermograph.studies.runner import StudyResult, Timer, percent, require_fuel, row
-from thermograph.studies.thesis import thesis_value
+from thermograph.studies.runner import StudyResult, Timer, percent, require_fuel, thesis_row
 
 NAME = "ancillary-pumps"
 CYCLE = "anedc"
@@ -25,7 +24,7 @@ EXTERNAL_W = 1000.0
 
 
 def _row(q, v, u):
-    return row(q, v, u, thesis_value(NAME, q))
+    return thesis_row(NAME, q, v, u)
 
 
 def _label(term: str) -> str:

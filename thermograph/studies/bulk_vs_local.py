@@ -16,8 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from thermograph.studies.plotting import time_lines
-from thermograph.studies.runner import StudyResult, Timer, row
-from thermograph.studies.thesis import thesis_value
+from thermograph.studies.runner import StudyResult, Timer, thesis_row
 from thermograph.studies.transforms import coolant_node
 
 NAME = "bulk-vs-local"
@@ -26,7 +25,7 @@ KELVIN = 273.15
 
 
 def _row(q, v, u):
-    return row(q, v, u, thesis_value(NAME, q))
+    return thesis_row(NAME, q, v, u)
 
 
 def plunge_start(cycle) -> float:

@@ -14,8 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from thermograph.studies.plotting import time_lines, xy_lines
-from thermograph.studies.runner import StudyResult, Timer, percent, require_fuel, row
-from thermograph.studies.thesis import thesis_value
+from thermograph.studies.runner import StudyResult, Timer, percent, require_fuel, thesis_row
 from thermograph.studies.transforms import (bearing_terms, bulk_oil_node, coolant_node,
                                             cooler_effectiveness_parameter, piston_terms)
 
@@ -26,7 +25,7 @@ KELVIN = 273.15
 
 
 def _row(q, v, u):
-    return row(q, v, u, thesis_value(NAME, q))
+    return thesis_row(NAME, q, v, u)
 
 
 def sweep(ctx, values, cycle=CYCLE, model=None):

@@ -15,8 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from thermograph.studies.plotting import xy_lines
-from thermograph.studies.runner import StudyResult, Timer, percent, require_fuel, row
-from thermograph.studies.thesis import thesis_value
+from thermograph.studies.runner import StudyResult, Timer, percent, require_fuel, thesis_row
 
 NAME = "friction-fuel"
 CYCLE = "anedc"
@@ -24,7 +23,7 @@ FACTORS = (0.95, 1.0, 1.05)
 
 
 def _row(q, v, u):
-    return row(q, v, u, thesis_value(NAME, q))
+    return thesis_row(NAME, q, v, u)
 
 
 def brake_and_pumping_J(d) -> tuple[float, float]:

@@ -9,15 +9,14 @@ point; the cold-start penalty is ``(cold - hot) / cold`` [%] (the thesis's
 from __future__ import annotations
 
 from thermograph.studies.plotting import cumulative_lines, time_lines
-from thermograph.studies.runner import StudyResult, Timer, percent, require_fuel, row
-from thermograph.studies.thesis import thesis_value
+from thermograph.studies.runner import StudyResult, Timer, percent, require_fuel, thesis_row
 
 NAME = "hot-vs-cold"
 CYCLE = "anedc"
 
 
 def _row(q, v, u):
-    return row(q, v, u, thesis_value(NAME, q))
+    return thesis_row(NAME, q, v, u)
 
 
 def study(ctx) -> StudyResult:

@@ -15,8 +15,7 @@ friction work over the 1500 s.
 from __future__ import annotations
 
 from thermograph.studies.plotting import time_lines
-from thermograph.studies.runner import StudyResult, Timer, percent, row
-from thermograph.studies.thesis import thesis_value
+from thermograph.studies.runner import StudyResult, Timer, percent, thesis_row
 from thermograph.studies.transforms import liner_node
 
 NAME = "local-temperature"
@@ -25,7 +24,7 @@ OFFSET_K = 10.0
 
 
 def _row(q, v, u):
-    return row(q, v, u, thesis_value(NAME, q))
+    return thesis_row(NAME, q, v, u)
 
 
 def study(ctx) -> StudyResult:

@@ -15,8 +15,7 @@ categories whose net heat is positive (the sources; negative ones are sinks).
 from __future__ import annotations
 
 from thermograph.studies.plotting import bars
-from thermograph.studies.runner import StudyResult, Timer, percent, row
-from thermograph.studies.thesis import thesis_value
+from thermograph.studies.runner import StudyResult, Timer, percent, thesis_row
 from thermograph.studies.transforms import bulk_oil_node, oil_nodes
 
 NAME = "oil-heat-sources"
@@ -24,7 +23,7 @@ CYCLE = "anedc"
 
 
 def _row(q, v, u):
-    return row(q, v, u, thesis_value(NAME, q))
+    return thesis_row(NAME, q, v, u)
 
 
 def category(g, node: str, kind: str, element: str, sump: str) -> str:

@@ -21,8 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from thermograph.studies.plotting import time_lines, xy_lines
-from thermograph.studies.runner import StudyResult, Timer, interpolate_crossing, percent, require_fuel, row
-from thermograph.studies.thesis import thesis_value
+from thermograph.studies.runner import StudyResult, Timer, interpolate_crossing, percent, require_fuel, thesis_row
 from thermograph.studies.transforms import bulk_oil_node
 
 NAME = "oil-heating"
@@ -32,7 +31,7 @@ KELVIN = 273.15
 
 
 def _row(q, v, u):
-    return row(q, v, u, thesis_value(NAME, q))
+    return thesis_row(NAME, q, v, u)
 
 
 def oil_balance(d) -> dict:

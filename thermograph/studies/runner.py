@@ -93,6 +93,12 @@ def row(quantity: str, value, unit: str, thesis=None) -> dict:
     return {"quantity": quantity, "value": v, "unit": unit, "thesis": thesis}
 
 
+def thesis_row(study: str, quantity: str, value, unit: str) -> dict:
+    """A ``study.json`` row with the thesis's figure for ``quantity`` of ``study`` (thermograph.studies.thesis)."""
+    from thermograph.studies.thesis import thesis_value
+    return row(quantity, value, unit, thesis_value(study, quantity))
+
+
 def percent(part: float, whole: float) -> float:
     return 100.0 * part / whole if whole else float("nan")
 

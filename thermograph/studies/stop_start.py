@@ -10,8 +10,7 @@ from __future__ import annotations
 
 from thermograph.studies.friction_fuel import brake_and_pumping_J
 from thermograph.studies.plotting import cumulative_lines, time_lines
-from thermograph.studies.runner import StudyResult, Timer, percent, require_fuel, row
-from thermograph.studies.thesis import thesis_value
+from thermograph.studies.runner import StudyResult, Timer, percent, require_fuel, thesis_row
 from thermograph.studies.transforms import bulk_oil_node
 
 NAME = "stop-start"
@@ -19,7 +18,7 @@ KELVIN = 273.15
 
 
 def _row(q, v, u):
-    return row(q, v, u, thesis_value(NAME, q))
+    return thesis_row(NAME, q, v, u)
 
 
 def study(ctx) -> StudyResult:
