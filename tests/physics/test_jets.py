@@ -14,6 +14,19 @@ Conventions used for them (see also the module docstrings):
   Table 5.1), width 17 mm (L/D 0.35, as the mains' 18/53), radial clearance 20 microns
   (typical big-end running clearance, 0.03-0.05 mm diametral; the thesis's 30 microns is
   for the mains).
+
+What the share statements imply (test_thesis_share_statements_imply_*): with the structure
+of Eq. 5.2-5.10 -- jet flow J(T) independent of speed, main-bearing hydrodynamic flow
+proportional to speed and independent of viscosity (Eq. 5.2, eps fixed at 0.8), pressure
+flows P(T) independent of speed -- the four shares fix J(90 degC)/J(30 degC) = 2.7-3.6
+whatever the bearing geometry, big-end sizes or clearance. Lichtarowicz's C_d (l/d 25)
+gives that ratio only for Re_h(fully warm) = 1000-1900, i.e. the thesis's "region of
+2000": the statements agree with each other. Table 5.2 (d_o 2 mm), 4 bar and the Ford
+913c Vogel viscosity give Re_h 5443 and a ratio of 1.84, and no reading of the text closes
+the factor ~3 in d_o sqrt(2 dP/rho)/nu (tried: d_o 1.4 mm, the nozzle outlet of Sec. 5.8,
+3810; jet velocity instead of the ideal one, which the text rules out, 3230; Walther
+Eq. 4.11 5W-30, 4989; fully warm 100 degC, 6769; 2.3 bar across the jet after a 2.7 bar
+abs valve, 4127). Hence the strict xfails below.
 """
 
 import math
@@ -21,6 +34,7 @@ import math
 import numpy as np
 import pytest
 import sympy as sp
+from scipy.optimize import brentq
 
 from thermograph.physics import bearings, jets, oil
 
@@ -140,9 +154,11 @@ def test_thesis_jet_share_fully_warm_up_to_4000rpm(N):
     assert 0.76 <= jet_share(T_FULLY_WARM, N) <= 0.83
 
 
-@pytest.mark.xfail(strict=True, reason="not reproduced: with Table 5.1/5.2 geometry the hydrodynamic "
-                   "main-bearing flow grows with speed so that the fully warm jet share is 74.6 % at "
-                   "5000 and 71.9 % at 7000 rev/min, below the thesis's 76 %")
+@pytest.mark.xfail(strict=True, reason="not reproduced: fully warm share 74.6 % at 5000 and 71.9 % at "
+                   "7000 rev/min (thesis >= 76 %). Our jets carry 40x the 1000 rev/min hydrodynamic "
+                   "main-bearing flow (Eq. 5.2, Table 5.1, C 30 um); the thesis's 76-83 % band needs "
+                   "45-59x, and with the cold statements a jet flow 2.7-3.6x larger at fully warm than at "
+                   "30 degC, which Eq. 5.7-5.10 give only at Re_h 1000-1900 (ours 5443, ratio 1.84)")
 def test_thesis_jet_share_fully_warm_7000rpm():
     assert jet_share(T_FULLY_WARM, 7000) >= 0.76
 
@@ -153,9 +169,10 @@ def test_thesis_jet_share_30C_500rpm():
     assert jet_share(T_30C, 500) == pytest.approx(0.91, abs=0.02)
 
 
-@pytest.mark.xfail(strict=True, reason="not reproduced: the measured share at 30 degC, 7000 rev/min is "
-                   "72.5 % against the thesis's 67 %; the thesis's printed C_du (Eq. 5.9) would give "
-                   "67 % here but only 63-74 % at fully warm")
+@pytest.mark.xfail(strict=True, reason="not reproduced: 72.5 % at 30 degC, 7000 rev/min against the "
+                   "thesis's 67 %. Our cold jet flow is too large relative to the bearings: J(90 degC)/"
+                   "J(30 degC) is 1.84 at Re_h 5443, the thesis's four shares need 2.7-3.6 (Re_h "
+                   "1000-1900). The printed C_du (Eq. 5.9) gives 67.3 % here but 63-75 % fully warm")
 def test_thesis_jet_share_30C_7000rpm():
     assert jet_share(T_30C, 7000) == pytest.approx(0.67, abs=0.02)
 
@@ -171,17 +188,74 @@ def test_jet_flow_independent_of_speed_and_share_falls_with_speed():
 
 
 def test_cdu_form_choice_thesis_print_misses_fully_warm_share():
-    # Why the original Lichtarowicz C_du is the default: with the printed Eq. 5.9
-    # (0.402 at l/d = 25) the fully warm share is 73.6 % already at 1000 rev/min,
-    # outside the thesis's 76-83 %.
+    # The default C_du is the cited source's form (jets.cdu_lichtarowicz); the printed
+    # Eq. 5.9 (0.402 at l/d = 25) would also contradict the fully warm statement: 73.6 %
+    # already at 1000 rev/min, outside the thesis's 76-83 %.
     assert jet_share(T_FULLY_WARM, 1000, C_du=jets.cdu_thesis(25.0)) < 0.76
     assert 0.76 <= jet_share(T_FULLY_WARM, 1000) <= 0.83
 
 
-def test_thesis_jet_flow_near_laminar_fully_warm():
-    # Sec. 5.4: Re_h "in the region of 2000", below the 20000 turbulent threshold, which
-    # would need a viscosity "an order of magnitude lower". Measured at 90 degC, 4 bar:
-    # Re_h = 5443 (mu 9.31 mPa s, rho 802 kg/m3): order 10^3, a factor 3.7 below 20000.
-    Re_h = float(jets.hydraulic_reynolds(DP_GALLERY, oil.density(T_FULLY_WARM), oil.vogel(T_FULLY_WARM)))
-    assert 1e3 <= Re_h <= 1e4
-    assert Re_h < 2e4 / 3
+def _re_h_fully_warm():
+    return float(jets.hydraulic_reynolds(DP_GALLERY, oil.density(T_FULLY_WARM), oil.vogel(T_FULLY_WARM)))
+
+
+def test_thesis_jet_flow_below_turbulent_threshold_fully_warm():
+    # Sec. 5.4: at 4 bar and fully warm 5W-30 the jets stay below the Re_h 20000 above which
+    # C_du (Eq. 5.9) applies, so Eq. 5.10 is the relation used. Measured at 90 degC, 4 bar:
+    # Re_h = 5443 (mu 9.31 mPa s, rho 802 kg/m3), a factor 3.7 below 20000.
+    assert _re_h_fully_warm() < 2e4 / 3
+
+
+@pytest.mark.xfail(strict=True, reason="not reproduced: Re_h at 90 degC, 4 bar, d_o 2 mm (Table 5.2), "
+                   "Ford 913c Vogel is 5443, 2.7x the thesis's 'region of 2000'; no reading of Eq. 5.8 "
+                   "in the text gives 2000 (d_o 1.4 mm: 3810, Walther 5W-30: 4989, 100 degC: 6769)")
+def test_thesis_jet_reynolds_in_the_region_of_2000_fully_warm():
+    # Sec. 5.4: "Reynolds numbers more in the region of 2000", and at 4 bar the viscosity
+    # "would have to be an order of magnitude lower" than fully warm 5W-30 to reach 20000.
+    # "In the region of" taken as within a factor 1.5 of 2000.
+    assert 2000 / 1.5 <= _re_h_fully_warm() <= 2000 * 1.5
+
+
+def _implied_by_thesis_shares(n_lo, n_hi):
+    """Flow ratios fixed by the Sec. 5.4 shares alone, for a reading of the 76-83 % band.
+
+    Returns (J_fw/J_30, P_fw/P_30): jet flow and pressure-driven bearing flow at fully warm
+    over those at 30 degC. Structure used (Eq. 5.2-5.10): block flow = J(T) + P(T) + h N,
+    h the hydrodynamic flow per rev/min of the mains (viscosity-independent, eps fixed), so
+    (block - J)/J = P/J + (h/J) N is linear in N at each temperature. The band ends
+    83 % and 76 % are read at n_lo and n_hi (Figure 5.8 is missing from the text); the cold
+    statements are at 500 and 7000 rev/min.
+    """
+    hw = ((1 / 0.76 - 1) - (1 / 0.83 - 1)) / (n_hi - n_lo)
+    pw = (1 / 0.83 - 1) - hw * n_lo
+    hc = ((1 / 0.67 - 1) - (1 / 0.91 - 1)) / (7000 - 500)
+    pc = (1 / 0.91 - 1) - hc * 500
+    j_ratio = hc / hw  # h cancels: (h/J_30) / (h/J_fw)
+    return j_ratio, pw / pc * j_ratio
+
+
+@pytest.mark.parametrize("n_lo, n_hi", [(500, 7000), (1000, 7000), (500, 6000), (1000, 6000)])
+def test_thesis_share_statements_imply_reynolds_of_order_2000(n_lo, n_hi):
+    # The shares and the Re_h statement of Sec. 5.4 agree with each other; our Eq. 5.8 input
+    # does not (see the module docstring).
+    j_ratio, p_ratio = _implied_by_thesis_shares(n_lo, n_hi)
+    # Algebra above: J ratio 3.55 / 3.27 / 3.00 / 2.73, P ratio 10.2 / 8.9 / 8.5 / 7.3 for
+    # the four readings. The Ford 913c viscosity ratio 30/90 degC is 7.21 (Vogel, Table 4.4),
+    # so P ~ 1/mu fits the (1000, 6000) reading and needs a hotter "fully warm" otherwise.
+    assert 2.7 <= j_ratio <= 3.6
+    assert 7.2 <= p_ratio <= 10.2
+    # Re_h at fully warm for which Eq. 5.7-5.10 (Table 5.2, l/d 25, 4 bar) give that jet
+    # ratio, with the real 90/30 degC ratio of sqrt(2 dP/rho)/nu.
+    rho_w, rho_c = float(oil.density(T_FULLY_WARM)), float(oil.density(T_30C))
+    re_w = _re_h_fully_warm()
+    re_ratio = re_w / float(jets.hydraulic_reynolds(DP_GALLERY, rho_c, oil.vogel(T_30C)))
+    v_ratio = math.sqrt(rho_c / rho_w)
+
+    def jet_ratio_at(Re):
+        return float(jets.discharge_coefficient(Re, 25.0) / jets.discharge_coefficient(Re / re_ratio, 25.0)) * v_ratio
+
+    re_implied = brentq(lambda Re: jet_ratio_at(Re) - j_ratio, 200.0, 2e4)
+    # Measured: 1040 / 1258 / 1540 / 1919 -- "in the region of 2000" -- while our Re_h,
+    # 5443, gives a jet ratio of 1.84, outside 2.7-3.6.
+    assert 1000 <= re_implied <= 2000
+    assert jet_ratio_at(re_w) < 2.7 and re_w > 2.5 * re_implied

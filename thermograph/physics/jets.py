@@ -63,6 +63,15 @@ def hydraulic_reynolds(dP, rho, mu, d_o=D_JET_TABLE_5_2):
     Thesis Eq. 5.8, ``Re_h = (d_o / nu) sqrt(2 dP / rho)`` with ``nu = mu / rho``: the
     Reynolds number of the ideal (Bernoulli) jet velocity, after Lichtarowicz, Duggins
     and Markland (1965, thesis ref. [97]) as used by Mian (ref. [96]). Valid for dP > 0.
+    The ideal velocity, not the jet's actual one, is both what the thesis says ("based on
+    orifice diameter and pressure drop (as opposed to flow velocity)") and what the
+    correlation of :func:`discharge_coefficient` was fitted with (users of it who start
+    from the actual flow convert with ``Re_h = Re_actual sqrt(1 - m^2) / C_d``).
+
+    VIPER, Table 5.2 d_o 2 mm, 4 bar, Ford 913c (Vogel) at 90 degC: Re_h = 5443, against
+    the thesis's "region of 2000" (Sec. 5.4). The thesis's flow shares imply 1000-1900
+    (tests/physics/test_jets.py); no reading of the text reaches that (d_o 1.4 mm, the
+    nozzle outlet of Sec. 5.8: 3810; Walther 5W-30: 4989; 100 degC: 6769).
     """
     return d_o * rho / mu * m.sqrt(2.0 * dP / rho)
 
@@ -82,11 +91,14 @@ def cdu_lichtarowicz(l_over_d):
     Notes
     -----
     Lichtarowicz, Duggins and Markland (1965), J. Mech. Eng. Sci. 7(2): ``C_du = 0.827 -
-    0.0085 l/d``, fitted for 2 <= l/d <= 10. The thesis prints Eq. 5.9 as ``0.827 - 0.085
-    (l/d)^0.5`` (:func:`cdu_thesis`). This form is the default of
-    :func:`discharge_coefficient` because it reproduces the thesis's jet flow shares
-    (Sec. 5.4) better than the printed one (tests/physics/test_jets.py). The VIPER jet has
-    l/d = 25 (Table 5.2), outside the fitted range: extrapolated (C_du = 0.6145).
+    0.0085 l/d``, fitted for 2 <= l/d <= 10; the same form is used by later
+    implementations of the correlation (e.g. the long-orifice element of the CalculiX
+    fluid networks). The thesis prints Eq. 5.9 as ``0.827 - 0.085 (l/d)^0.5``
+    (:func:`cdu_thesis`), read as a transcription slip. This form is the default of
+    :func:`discharge_coefficient` because it is the cited source's; it also comes closer
+    to the thesis's fully warm jet shares (Sec. 5.4, tests/physics/test_jets.py). The
+    VIPER jet has l/d = 25 (Table 5.2), outside the fitted range: extrapolated (C_du =
+    0.6145).
     """
     return 0.827 - 0.0085 * l_over_d
 
