@@ -219,8 +219,9 @@ def test_thesis_jet_reynolds_in_the_region_of_2000_fully_warm():
 def _implied_by_thesis_shares(n_lo, n_hi):
     """Flow ratios fixed by the Sec. 5.4 shares alone, for a reading of the 76-83 % band.
 
-    Returns (J_fw/J_30, P_fw/P_30): jet flow and pressure-driven bearing flow at fully warm
-    over those at 30 degC. Structure used (Eq. 5.2-5.10): block flow = J(T) + P(T) + h N,
+    Returns (J_fw/J_30, P_fw/P_30, h/J_fw [min/rev]): jet flow and pressure-driven bearing
+    flow at fully warm over those at 30 degC, and the hydrodynamic flow per rev/min over
+    the fully warm jet flow. Structure used (Eq. 5.2-5.10): block flow = J(T) + P(T) + h N,
     h the hydrodynamic flow per rev/min of the mains (viscosity-independent, eps fixed), so
     (block - J)/J = P/J + (h/J) N is linear in N at each temperature. The band ends
     83 % and 76 % are read at n_lo and n_hi (Figure 5.8 is missing from the text); the cold
@@ -231,14 +232,14 @@ def _implied_by_thesis_shares(n_lo, n_hi):
     hc = ((1 / 0.67 - 1) - (1 / 0.91 - 1)) / (7000 - 500)
     pc = (1 / 0.91 - 1) - hc * 500
     j_ratio = hc / hw  # h cancels: (h/J_30) / (h/J_fw)
-    return j_ratio, pw / pc * j_ratio
+    return j_ratio, pw / pc * j_ratio, hw
 
 
 @pytest.mark.parametrize("n_lo, n_hi", [(500, 7000), (1000, 7000), (500, 6000), (1000, 6000)])
 def test_thesis_share_statements_imply_reynolds_of_order_2000(n_lo, n_hi):
     # The shares and the Re_h statement of Sec. 5.4 agree with each other; our Eq. 5.8 input
     # does not (see the module docstring).
-    j_ratio, p_ratio = _implied_by_thesis_shares(n_lo, n_hi)
+    j_ratio, p_ratio, h_per_jet = _implied_by_thesis_shares(n_lo, n_hi)
     # Algebra above: J ratio 3.55 / 3.27 / 3.00 / 2.73, P ratio 10.2 / 8.9 / 8.5 / 7.3 for
     # the four readings. The Ford 913c viscosity ratio 30/90 degC is 7.21 (Vogel, Table 4.4),
     # so P ~ 1/mu fits the (1000, 6000) reading and needs a hotter "fully warm" otherwise.
@@ -259,3 +260,10 @@ def test_thesis_share_statements_imply_reynolds_of_order_2000(n_lo, n_hi):
     # 5443, gives a jet ratio of 1.84, outside 2.7-3.6.
     assert 1000 <= re_implied <= 2000
     assert jet_ratio_at(re_w) < 2.7 and re_w > 2.5 * re_implied
+    # Granting that Re_h, four Table 5.2 jets at 4 bar (C_d 0.37-0.46) would need the
+    # hydrodynamic flow of the five mains to be 0.43 / 0.50 / 0.59 / 0.69 of Eq. 5.2 with
+    # Table 5.1 and C = 30 um: the second half of the mismatch, on the bearing side.
+    q_jets = 4 * float(jets.discharge_coefficient(re_implied, 25.0)) * math.pi / 4 * 0.002 ** 2 \
+        * math.sqrt(2 * DP_GALLERY / rho_w)
+    h_factor = q_jets * h_per_jet * 1000 / (5 * float(bearings.martin_hydrodynamic_flow(1000.0)))
+    assert 0.4 <= h_factor <= 0.7

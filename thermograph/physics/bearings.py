@@ -230,6 +230,11 @@ def main_bearing_flow(N, P, mu, D=DIAMETER_TABLE_5_1, L=LENGTH_TABLE_5_1, C=CLEA
     (Eq. 5.3-5.5), Martin (refs. [94], [95]), Table 5.1 defaults. Fully warm Ford 913c
     (90 degC, 9.31 mPa s), 4 bar: 3.5e-6 (hydrodynamic, 3000 rev/min) + 8.4e-6 (pressure)
     m^3/s per bearing.
+
+    Against the jet shares of thesis Sec. 5.4 (tests/physics/test_jets.py): read with the
+    Table 5.2 jets at the Re_h the shares imply, they need 0.43-0.69 of this Eq. 5.2 flow.
+    Eq. 5.2 with Table 5.1, eps 0.8 and C 30 um leaves no free input (it is the short-
+    bearing side leakage ``U eps C L`` with a finite-length bracket), so it is kept.
     """
     phi1, phi2 = martin_groove_angles(attitude_angle)
     return (martin_hydrodynamic_flow(N, D, L, C, eps)
