@@ -1,371 +1,768 @@
-"""The VIPER model assembled by hand in NumPy: a reference for thermograph's compiler, in results and speed.
+"""The VIPER model hand-written in NumPy and ``math``: a reference for thermograph's compiler, in results and speed.
 
-    python benchmarks/reference_numpy.py        # checks against thermograph, prints the timings
+    python benchmarks/reference_numpy.py [anedc fixed:2000:30:1500]   # checks against thermograph, prints timings
+    python benchmarks/reference_numpy.py --lambdified anedc           # the first (lambdified) reference instead
 
-What is written here by hand, independently of ``thermograph.compile``: the nodal
-energy balances (Eq. 3.1, 5.1) assembled from the element lists -- the fixed
-conductances of the conduction, convection and resistance links as one vectorised
-incidence product ``Q = G (T_a - T_b)`` (Eq. 3.3), the enthalpy flows of the oil
-circuit ``mdot cp T_upstream``, the stream nodes solved in flow order from their
-linear balances (Eq. 3.17-3.19, seen temperature the mean of inlet and outlet
-where Eq. 3.18 says so), the bearing film by Newton's method (Eq. 5.16-5.17),
-the effectiveness-NTU cooler (Eq. 5.15), friction power ``P = FMEP 1e3 V_d N / 120``
-split by the terms' fractions, and the gas-side sources split by area.
+What an engineer writes by hand for speed, independently of ``thermograph.compile``:
 
-What is not retyped: the element formulas themselves (signals such as the oil
-flows and the fuel/pumping Newton steps, FMEP terms, the jacket heat fluxes,
-the jet coefficient). Each is the engine's own expression with the numeric
-parameter values of the resolved graph substituted, turned into one small
-plain-Python function (``sympy.lambdify`` on ``math``) that calls the
-``thermograph.physics`` correlations on numbers. Parameter values are read from
-the graph of ``engines/viper.xlsx`` (or ``viper_engine()``), never written here.
+- one dense product ``dT/dt = M z`` for everything linear (Eq. 3.1, 5.1): ``z`` holds
+  the 30 state temperatures, the ambient, the temperatures the fixed links see at the
+  oil streams and the film (the mean of inlet and outlet where Eq. 3.18 says so), and
+  the values of the non-linear terms (jacket fluxes, gas-side heat, friction powers,
+  cooler, radiator, the oil enthalpy flows into and out of the sump). ``M`` holds the
+  fixed conductances (Eq. 3.3), the area and friction fractions and ``1/C``; it is
+  built once from the resolved graph, and its extra rows give the 105 energy
+  integrals of thermograph's audit when ``audit=True``;
+- the non-linear terms as plain ``math`` on floats in one function: oil viscosity
+  (Vogel, Eq. 4.12), the gallery pressure and the bearing, big-end, jet and head
+  flows (Eq. 5.2-5.10), the oil streams in flow order (Eq. 3.17-3.19, closed forms),
+  the bearing film by Newton's method with its analytic slope (Eq. 5.16-5.17), the
+  effectiveness-NTU cooler (Eq. 5.15), the jet coefficient (Eq. 5.11-5.12), the
+  coolant properties, Dittus-Boelter and Chen's nucleate boiling (Eq. 3.11-3.16),
+  the PNH friction terms with their viscosity factors (Eq. 4.5-4.10, Table 4.1), the
+  fuel/pumping loop (Eq. 3.35-3.37, 6.4-6.6; three Newton steps as the workbook says)
+  and the gas-side heat (Eq. 3.4-3.10, Shayler et al.);
+- parameter-only groups (bearing flow coefficients, FMEP coefficients, the gas
+  temperature and its properties at the ambient) computed once, not per call.
 
-The reference carries the 30 temperatures only (no energy-integral states), so
-its per-evaluation time is a lower bound for the same assembly with an audit.
+Numbers come from the resolved graph of ``engines/viper.xlsx`` and the constant
+tables of ``thermograph.physics`` (Table 4.1 coefficients, Table 4.4 ...); the
+formulas are written here. The graph's expressions are fingerprinted: if the
+workbook's equations change, the reference refuses to run instead of computing
+another model. Only the 30 temperatures are states unless ``audit=True``; the fuel
+flow enters only through the gas-side heat and PMEP not at all (it heats no node).
 """
 
 from __future__ import annotations
 
+import bisect
+import hashlib
+import inspect
+import math
+import os
 import sys
 import time
 from pathlib import Path
 
-import networkx as nx
 import numpy as np
 import sympy as sp
 from scipy.integrate import BDF
 
+from thermograph.errors import ThermographError
 from thermograph.graph import parameters as parammod
-from thermograph.graph import temperature_symbol
-from thermograph.physics.registry import CORRELATIONS
+from thermograph.physics import bearings, coolant, friction, fuel, gas_side, jets, pumping
 
 ROOT = Path(__file__).resolve().parents[1]
+BAR = 1e5  # Pa
+
+
+def _default(fn, name):
+    """The default of argument ``name`` of a physics function (a correlation constant)."""
+    return inspect.signature(fn).parameters[name].default
+
+
+def _fingerprint(expr) -> str:
+    return hashlib.sha1(str(expr).encode()).hexdigest()[:10]
+
+
+#: The equations this file is written for: element -> fingerprint of its expression in engines/viper.xlsx.
+EXPECTED = {
+    "topology": "9e12c89250", "signal:P_gallery": "43d42821f9",
+    "signal:mu_oil_flow": "6c10ebb643", "signal:m_main_bearings": "9111044469",
+    "signal:m_big_ends": "c51a650735", "signal:m_head": "d2ed7a939f",
+    "signal:m_jets": "2d671dec1f", "signal:m_pump": "55b83d78c4",
+    "signal:mu_oil_jets": "8b97d5c84d", "signal:v_jet": "af6235020b",
+    "signal:Re_jet": "84dfc439a5", "signal:h_jet": "f5fed8a98f",
+    "signal:rho_coolant_T": "42a8cb0a2b", "signal:mu_coolant": "afa4f6a3e9",
+    "signal:k_coolant": "945edd9256", "signal:cp_coolant_T": "4de49989ca",
+    "signal:Re_coolant": "eb9b90e897", "signal:h_coolant_conv": "a3449b2715",
+    "signal:BMEP": "ac8ea296d1", "signal:FMEP_engine": "124313b0b5",
+    "signal:m_fuel_0": "e57671d2c2", "signal:m_fuel_1": "ec4b7ac76f",
+    "signal:m_fuel_2": "bea6c4dc51", "signal:m_fuel_3": "7ec732e3be",
+    "signal:m_fuel": "d927846c26", "signal:PMEP_Pa": "c44943d422",
+    "signal:m_air": "4a7022a78c", "signal:T_gas_effective": "59e77a1a1a",
+    "signal:Re_gas": "dcb3ddc647", "signal:Q_gas_cylinder": "b20d8a0131",
+    "signal:Q_gas_port": "56cc075fe8", "signal:brake_power": "bf8ac4eb09",
+    "signal:exhaust_power": "76d89d466b", "signal:fuel": "b6fc37c675",
+    "signal:fuel_power": "91c9157db2", "signal:pumping_power": "f317ddf238",
+    "signal:PMEP": "63c02f5579", "signal:T_exhaust": "4a55096098",
+    "flow:suction": "73ff973cf2", "flow:to_cooler": "3c327566b3",
+    "flow:to_front_gallery": "e515e8a9df", "flow:to_main_gallery": "6120b78657",
+    "flow:main_bearing_feed": "f9dfe92622", "flow:crank_drillings": "1c3f074c04",
+    "flow:main_bearing_drain": "65a96fb228", "flow:big_end_drain": "82e004dc93",
+    "flow:jet_feed": "d185e1a9cd", "flow:jet_drain": "3b9a391875",
+    "flow:mist_return": "09e0cb9788", "flow:head_feed": "13cc2542ba",
+    "flow:to_valvetrain": "bd5db49411", "flow:head_drain": "4d5440e36b",
+    "source:gas_cylinder": "3833b28cc2", "source:gas_exhaust_port": "6a90345497",
+    "source:oil_heater": "9173942e27", "friction:crank_seals": "eb68315d65",
+    "friction:main_bearings": "57ceef8bbb", "friction:turbulent_dissipation": "f9d1d073a1",
+    "friction:piston_skirt": "99de385314", "friction:piston_rings": "2683d6634a",
+    "friction:big_ends": "03289c36b6", "friction:cam_seals": "8bbf98b28e",
+    "friction:cam_bearings": "df3c663046", "friction:flat_follower": "d5850c6fab",
+    "friction:oscillating_hydrodynamic": "153f7eae0f", "friction:oscillating_mixed": "258169b68c",
+    "friction:coolant_pump": "ce1f033f9d", "friction:oil_pump": "d3836e9c54",
+    "friction:fuel_pump": "1511ac62b0", "link:oil_cooler": "993241b123",
+    "link:jet_cooling_piston_crown": "283e201532", "link:jacket_liner_top": "617b2b2d82",
+    "link:jacket_liner_mid": "7bc38f4727", "link:jacket_liner_bottom": "1f9f2290b7",
+    "link:jacket_jacket_wall": "fd97805dcd", "link:jacket_block_deck": "1a5e98ca43",
+    "link:jacket_head_deck": "a156b09ed1", "link:jacket_head_intake": "bb505ee360",
+    "link:jacket_head_exhaust": "863659d82d", "link:radiator": "e890e1429c",
+    "displacement": "4691dbd10b",
+}
 
 
 class Reference:
-    """Hand-assembled right-hand side of an engine graph's temperatures (states only)."""
+    """The hand-written VIPER right-hand side (states only, or with the energy integrals).
 
-    def __init__(self, graph):
+    Parameters
+    ----------
+    graph
+        The engine graph of ``engines/viper.xlsx`` (structure and equations checked).
+    audit
+        Append the 105 energy integrals of thermograph's audit [W] to the derivatives.
+    """
+
+    def __init__(self, graph, audit: bool = False):
         self.g = g = graph
-        self.values = parammod.resolve(g.parameters)
-        self.psub = {sp.Symbol(k, real=True): sp.Float(v) for k, v in self.values.items()}
+        self.audit = audit
+        _check_structure(g)
+        self.p = p = parammod.resolve(g.parameters)
+        self.psub = {sp.Symbol(k, real=True): sp.Float(v) for k, v in p.items()}
         self.states = [n.name for n in g.state_nodes()]
         self.inputs = list(g.inputs)
-        self.bT = {temperature_symbol(n.name): n.temperature for n in g.nodes.values() if n.kind == "boundary"}
-        self.vars: list[sp.Symbol] = ([temperature_symbol(s) for s in self.states]
-                                      + [temperature_symbol(n.name) for n in g.algebraic_nodes()]
-                                      + [sp.Symbol(k, real=True) for k in g.signals]
-                                      + [sp.Symbol(k, real=True) for k in self.inputs] + [sp.Symbol("t", real=True)])
-        self.index = {s: i for i, s in enumerate(self.vars)}
+        self.n = len(self.states)
         self.C = np.array([self.num(n.capacity) for n in g.state_nodes()])
-        self._network()
-        self._order()
+        self._linear_map()
+        self.rhs = self._build()
 
-    # ------------------------------------------------------------------ element formulas -> functions
     def num(self, expr) -> float:
-        return float(sp.sympify(expr).xreplace(self.bT).xreplace(self.psub).evalf())
+        """Value of a parameter expression of the graph [SI]."""
+        e = sp.sympify(expr).xreplace(self.psub)
+        if e.free_symbols:
+            raise ThermographError(f"{expr} is not a parameter expression")
+        return float(e)
 
-    def fn(self, expr):
-        """(function, argument indices) of an element expression, parameter values substituted."""
-        e = sp.sympify(expr).xreplace(self.bT).xreplace(self.psub)
-        args = sorted(e.free_symbols, key=lambda s: self.index[s])
-        mods = [{k: c.function for k, c in CORRELATIONS.items()}, "math"]
-        return sp.lambdify(args, e, modules=mods), [self.index[a] for a in args]
+    # ------------------------------------------------------------------ the linear map M z
+    def _linear_map(self):
+        g, n = self.g, self.n
+        si = {s: i for i, s in enumerate(self.states)}
+        # z = [states, T_amb, temperatures the fixed links see at streams/film, values of the non-linear terms]
+        seen = ["T_amb", "seen:front_gallery", "seen:main_gallery", "seen:head_gallery", "T:valvetrain",
+                "T:crankcase_mist", "T:bearing_film"]
+        self.frictions_heating = [fr.name for fr in g.frictions.values() if fr.heat_to]
+        terms = (["Q:jet_cooling_piston_crown"] + [f"Q:jacket_{w}" for w in _WALLS]
+                 + ["Q:radiator", "Q:oil_cooler", "Q:gas_cylinder", "Q:gas_exhaust_port", "Q:oil_heater"]
+                 + [f"P:{k}" for k in self.frictions_heating] + ["H:suction", "H:mist_return", "H:head_drain"])
+        names = list(self.states) + seen + terms
+        col = {k: i for i, k in enumerate(names)}
+        self.z_names = names
 
-    def _network(self):
-        g = self.g
-        self.node_index = {n: i for i, n in enumerate(self.states + [n.name for n in g.algebraic_nodes()])}
-        fixed, self.var_links, self.flows, self.sources, self.frictions = [], [], [], [], []
+        def see(node):
+            kind = g.nodes[node].kind
+            if kind in ("solid", "fluid"):
+                return col[node]
+            if kind == "boundary":
+                return col["T_amb"]
+            return col[("seen:" if g.nodes[node].film_temperature == "mean" and kind == "stream" else "T:") + node]
+
+        rows = np.zeros((n, len(names)))     # heat into each state node [W]
+        quad, qnames = [], []                 # energy integrals in thermograph's order (links, sources, frictions)
+
+        def put(node, vec, sign):
+            if node in si:
+                rows[si[node]] += sign * vec
+
         for lk in g.links.values():
-            P = lk.params
-            if lk.kind == "conduction":
-                dxa, dxb = P.get("dx_a", P["dx"] / 2), P.get("dx_b", P["dx"] / 2)
-                G = P["area"] / (dxa / P["k_a"] + dxb / P["k_b"])
-            elif lk.kind == "convection":
-                G = P["h"] * P["area"]
-            elif lk.kind == "resistance":
-                G = 1 / P["R"]
+            vec = np.zeros(len(names))
+            G = self._fixed_conductance(lk)
+            if G is None:
+                vec[col[f"Q:{lk.name}"]] = 1.0
             else:
-                G = None
-            if G is not None and not (sp.sympify(G).xreplace(self.psub).free_symbols):
-                fixed.append((lk, self.num(G)))
-            else:
-                self.var_links.append((lk, G))
-        # fixed conductances between two state nodes: one vectorised product (the bulk of the network)
-        ss = [(lk, G) for lk, G in fixed if lk.a in self.states and lk.b in self.states]
-        self.G_ss = np.array([G for _, G in ss])
-        self.a_ss = np.array([self.states.index(lk.a) for lk, _ in ss], dtype=int)
-        self.b_ss = np.array([self.states.index(lk.b) for lk, _ in ss], dtype=int)
-        self.other_fixed = [(lk, G) for lk, G in fixed if (lk, G) not in ss]
-        self.var_fns = []
-        for lk, G in self.var_links:
-            if lk.kind == "heat":
-                self.var_fns.append((lk, "Q", self.fn(lk.params["Q"])))
-            elif lk.kind == "exchanger":
-                self.var_fns.append((lk, "eps", self.num(lk.params["effectiveness"])))
-            else:
-                self.var_fns.append((lk, "G", self.fn(G)))
-        self.flow_fn = {f.name: self.fn(f.mdot) for f in g.flows.values()}
-        self.cp = {n.name: (self.num(n.cp) if n.cp is not None else None) for n in g.nodes.values()}
+                vec[see(lk.a)] += G
+                vec[see(lk.b)] -= G
+            put(lk.a, vec, -1.0)
+            put(lk.b, vec, +1.0)
+            quad.append(vec)
+            qnames.append(lk.name)
+        for f in g.flows.values():
+            if f.a in si or f.b in si:
+                vec = np.zeros(len(names))
+                vec[col[f"H:{f.name}"]] = 1.0
+                put(f.a, vec, -1.0)
+                put(f.b, vec, +1.0)
         for s in g.sources.values():
-            self.sources.append((s, self.fn(s.power), {k: self.num(v) for k, v in s.to.items()}))
-        Vd = self.values[g.displacement]
+            vec = np.zeros(len(names))
+            vec[col[f"Q:{s.name}"]] = 1.0
+            inside = 0.0
+            for node, frac in s.to.items():
+                put(node, vec, self.num(frac))
+                inside += self.num(frac) if g.nodes[node].kind != "boundary" else 0.0
+            quad.append(vec)
+            qnames.append(s.name)
+            # as thermograph: unless the fractions inside add up to 1 as written, the rest has its own integral
+            inside_sym = sp.Add(*[fr for nd, fr in s.to.items() if g.nodes[nd].kind != "boundary"])
+            if inside_sym != 1:
+                quad.append(self.num(sp.simplify(1 - inside_sym)) * vec)   # area fractions: exactly 0
+                qnames.append(f"{s.name}@boundary")
         for fr in g.frictions.values():
-            self.frictions.append((fr, self.fn(fr.fmep), {k: self.num(v) for k, v in fr.heat_to.items()}, Vd))
-        self.signal_fn = {k: self.fn(e) for k, (e, _) in g.signals.items()}
-        self.boundary_fn = {n.name: self.fn(n.temperature) for n in g.nodes.values() if n.kind == "boundary"}
-        self.iN = self.index[sp.Symbol("N", real=True)]
-        self.i_inputs = [self.index[sp.Symbol(k, real=True)] for k in self.inputs]
-        self.i_signals = {k: self.index[sp.Symbol(k, real=True)] for k in g.signals}
-        self.i_temps = {n: self.index[temperature_symbol(n)] for n in self.node_index}
-
-    def _order(self):
-        """Signals and stream/film nodes in dependency order (a DAG once the film's own loop is excluded)."""
-        g = self.g
-        alg = [n.name for n in g.algebraic_nodes()]
-        syms = {k: sp.Symbol(k, real=True) for k in g.signals}
-        syms.update({n: temperature_symbol(n) for n in alg})
-        need: dict[str, set] = {k: set() for k in syms}
-        for k, (e, _) in g.signals.items():
-            need[k] |= sp.sympify(e).xreplace(self.bT).free_symbols
-        for n in alg:
-            for f in g.flows_into(n) + g.flows_out_of(n):
-                need[n] |= sp.sympify(f.mdot).free_symbols | {temperature_symbol(f.a)}
-            for lk, G in self.var_links + self.other_fixed:
-                if n in (lk.a, lk.b):
-                    need[n] |= {temperature_symbol(lk.a), temperature_symbol(lk.b)}
-                    for v in lk.params.values():
-                        need[n] |= sp.sympify(v).free_symbols
-                    for end in (lk.a, lk.b):
-                        for f in g.flows_into(end):
-                            need[n] |= sp.sympify(f.mdot).free_symbols | {temperature_symbol(f.a)}
-            for fr, _, to, _ in self.frictions:
-                if n in to:
-                    need[n] |= sp.sympify(fr.fmep).free_symbols
-        D = nx.DiGraph()
-        D.add_nodes_from(syms)
-        for k, fs in need.items():
-            for m, s in syms.items():
-                if m != k and s in fs:
-                    D.add_edge(m, k)
-        self.order = list(nx.topological_sort(D))
-
-    # ------------------------------------------------------------------ evaluation
-    def _call(self, f, v):
-        fun, idx = f
-        return fun(*[v[i] for i in idx])
-
-    def _stream_residual(self, n, Tn, v, T):
-        """Heat into stream/film ``n`` [W] at its own temperature ``Tn``."""
-        g, cpn = self.g, self.cp[n]
-        ins = g.flows_into(n)
-        m = [self._call(self.flow_fn[f.name], v) for f in ins]
-        m_in = sum(m)
-        T_in = sum(mi * T[f.a] for mi, f in zip(m, ins)) / m_in if ins else Tn
-        node = g.nodes[n]
-        seen = 0.5 * (T_in + Tn) if node.kind == "stream" and node.film_temperature == "mean" else Tn
-        # enthalpy in (each flow at its upstream temperature and cp) minus out at the node's own temperature
-        r = sum(mi * (self.cp[f.a] or cpn) * T[f.a] for mi, f in zip(m, ins))
-        r -= sum(self._call(self.flow_fn[f.name], v) for f in g.flows_out_of(n)) * cpn * Tn
-        T_see = dict(T)
-        T_see[n] = seen
-        for lk, G in self.other_fixed:
-            if n in (lk.a, lk.b):
-                q = G * (self._seen(lk.a, T_see, v) - self._seen(lk.b, T_see, v))
-                r += q if lk.b == n else -q
-        for lk, kind, f in self.var_fns:
-            if n in (lk.a, lk.b):
-                q = self._var_link(lk, kind, f, v, T_see, Tn_self=(n, Tn, T_in))
-                r += q if lk.b == n else -q
-        for s, f, to in self.sources:
-            if n in to:
-                r += to[n] * self._call(f, v)
-        for fr, f, to, Vd in self.frictions:
-            if n in to:
-                r += to[n] * self._call(f, v) * 1000 * Vd * v[self.iN] / 120
-        return r
-
-    def _seen(self, node, T, v):
-        return T[node]
-
-    def _inlet(self, node, v, T):
-        ins = self.g.flows_into(node)
-        if not ins:
-            return T[node]
-        m = [self._call(self.flow_fn[f.name], v) for f in ins]
-        return sum(mi * T[f.a] for mi, f in zip(m, ins)) / sum(m)
-
-    def _var_link(self, lk, kind, f, v, T, Tn_self=None):
-        if kind == "Q":
-            return self._call(f, v)
-        if kind == "G":
-            return self._call(f, v) * (T[lk.a] - T[lk.b])
-        # exchanger: eps C_min (T_a,in - T_b,in), C from the inflow of a stream end or the given mdot
-        P = lk.params
-        C = []
-        for end, key in ((lk.a, "mdot_a"), (lk.b, "mdot_b")):
-            m = self.num(P[key]) if key in P else sum(self._call(self.flow_fn[fl.name], v)
-                                                      for fl in self.g.flows_into(end))
-            C.append(m * self.cp[end])
-        if Tn_self is not None:
-            Tin_a = Tn_self[2] if Tn_self[0] == lk.a else self._inlet(lk.a, v, T)
-        else:
-            Tin_a = self._inlet(lk.a, v, T)
-        return f * min(C) * (Tin_a - self._inlet(lk.b, v, T))
-
-    def rhs(self, t, x, u):
-        """dT/dt of the state nodes [K/s] at temperatures ``x`` [K] and inputs ``u``."""
-        g = self.g
-        v = [0.0] * len(self.vars)
-        T = {}
-        for i, s in enumerate(self.states):
-            v[i] = T[s] = float(x[i])
-        for k, i in enumerate(self.i_inputs):
-            v[i] = float(u[k])
-        v[-1] = float(t)
-        for b, f in self.boundary_fn.items():
-            T[b] = float(self._call(f, v))
-        for item in self.order:
-            if item in self.i_signals:
-                v[self.i_signals[item]] = self._call(self.signal_fn[item], v)
+            if not fr.heat_to:
                 continue
-            # stream: residual linear in its own temperature, two evaluations give the root; film: Newton
-            i_self = self.i_temps[item]
-            T0 = self._inlet(item, v, T)
+            vec = np.zeros(len(names))
+            vec[col[f"P:{fr.name}"]] = 1.0
+            inside = 0.0
+            for node, frac in fr.heat_to.items():
+                put(node, vec, self.num(frac))
+                inside += self.num(frac) if g.nodes[node].kind != "boundary" else 0.0
+            quad.append(inside * vec)
+            qnames.append(fr.name)
+        self.quadrature_names = qnames
+        # every temperature enters as a difference (links), so the temperature columns of each row add up to
+        # zero: z carries temperatures relative to the ambient, which makes a uniform state exactly at rest
+        self.n_temperatures = n + len(seen)
+        allq = np.array(quad)
+        for A in (rows, allq):
+            scale = np.abs(A[:, : self.n_temperatures]).sum(axis=1) + 1e-300
+            if np.any(np.abs(A[:, : self.n_temperatures].sum(axis=1)) > 1e-12 * scale):
+                raise ThermographError("a temperature enters the reference's linear map other than as a difference")
+        M = rows / self.C[:, None]
+        self.M = np.vstack([M, allq]) if self.audit else M
+        self.M = np.ascontiguousarray(self.M)
+        self.nz = len(names)
 
-            def res(Tn):
-                T[item] = Tn
-                v[i_self] = Tn
-                return self._stream_residual(item, Tn, v, T)
+    def _fixed_conductance(self, lk):
+        """Constant conductance of a link [W/K] (Eq. 3.3), or None for a link with a variable heat flow."""
+        P = lk.params
+        if lk.kind == "conduction":
+            dxa, dxb = P.get("dx_a", P["dx"] / 2), P.get("dx_b", P["dx"] / 2)
+            G = P["area"] / (dxa / P["k_a"] + dxb / P["k_b"])
+        elif lk.kind == "convection":
+            G = P["h"] * P["area"]
+        elif lk.kind == "resistance":
+            G = 1 / P["R"]
+        else:
+            return None
+        G = sp.sympify(G).xreplace(self.psub)
+        return None if G.free_symbols else float(G)
 
-            if g.nodes[item].kind == "stream":
-                r0, r1 = res(T0), res(T0 + 1.0)
-                Tn = T0 - r0 / (r1 - r0)
+    # ------------------------------------------------------------------ the non-linear terms, by hand
+    def _build(self):
+        """The right-hand side ``rhs(t, x, u)`` as a closure over the model's constants."""
+        g, p, num = self.g, self.p, self.num
+        si = {s: i for i, s in enumerate(self.states)}
+        n, nz, M = self.n, self.nz, self.M
+        i_sump, i_cool, i_cu, i_gr, i_cc = si["sump"], si["coolant"], si["crankcase_upper"], si["gallery_rail"], \
+            si["cam_carrier"]
+        i_shell, i_jour, i_pc, i_lm, i_hi, i_he = si["bearing_shell"], si["journal"], si["piston_crown"], \
+            si["liner_mid"], si["head_intake"], si["head_exhaust"]
+        links = g.links
+        # --- oil (Table 4.4 Vogel constants of the workbook) and the oil circuit
+        A_v, B_v, C_v = p["oil_A"], p["oil_B"], p["oil_C"]
+        T0_f = p["T_ref_friction"]
+        inv0 = 1.0 / (T0_f - C_v)
+        cp_o, rho_o, k_o = p["cp_oil"], p["rho_oil"], p["k_oil"]
+        m_min = p["m_oil_min"]
+        P_rel, N_rel, P_amb = p["P_gallery_relief"], p["N_relief"], p["P_amb"]
+        # main bearings, Martin (Eq. 5.2-5.5, Table 5.1 groove, eccentricity and attitude angle)
+        D, L, Cl = p["BRG_DIA"], p["BRG_LEN"], p["clearance_main"]
+        a_g = _default(bearings.main_bearing_flow, "a")
+        eps = _default(bearings.main_bearing_flow, "eps")
+        att = _default(bearings.main_bearing_flow, "attitude_angle")
+        ph1, ph2 = -math.pi / 2 - att, math.pi / 2 - att
+
+        def F(ph):  # antiderivative of (1 + eps cos phi)^3
+            s = math.sin(ph)
+            return ph + 3 * eps * s + eps ** 2 * (1.5 * ph + 0.75 * math.sin(2 * ph)) + eps ** 3 * (s - s ** 3 / 3)
+
+        f1 = (1 + eps * math.cos(ph1)) ** 3 + (1 + eps * math.cos(ph2)) ** 3
+        f2 = F(ph2) - F(ph1)
+        nb, ncyl = p["NUM_BEARINGS"], p["NUM_CYL"]
+        k_mb_N = nb * rho_o * math.pi / 60 * D * eps * Cl * L * (1 - 0.22 * (L / D) ** 1.9 * eps ** 0.02)
+        k_mb_P = nb * rho_o * ((1.23 - 0.25 * a_g / L) / (6 * (L / a_g - 1) ** (1 / 3)) * f1
+                               + (D / L) / (6 * (1 - a_g / L)) * f2) * Cl ** 3
+        # big ends, Mian (Eq. 5.6); head feed scaled with the square root of the gallery pressure
+        Dbe, Lbe, Cbe = p["CRANKPIN_DIA"], p["CRANKPIN_LEN"], p["clearance_big_end"]
+        k_be = ncyl * rho_o * 0.675 * Cbe ** 3 * (Dbe / Lbe + 0.4) ** 1.75
+        k_head = p["Q_head_ref"] * rho_o
+        # piston jets (Eq. 5.7-5.12, Table 5.2-5.4)
+        n_jets, d_j, l_j = p["NUM_JETS"], p["d_jet"], p["l_jet"]
+        P_open, P_width = _default(jets.jet_opening_factor, "P_open"), _default(jets.jet_opening_factor, "width")
+        lod = l_j / d_j
+        inv_cdu = 1 / (0.827 - 0.0085 * lod)
+        A_o = math.pi * d_j ** 2 / 4
+        ew, ex, ey, ez = (_default(jets.h_easter, k) for k in "WXYZ")
+        k_h_jet = k_o / d_j * ew * (p["JET_Z"] / d_j) ** ex
+        A_jet = num(links["jet_cooling_piston_crown"].params["area"])
+        # the oil streams' fixed conductances (gallery walls: Nusselt number of the workbook)
+        G_fg = self._fixed_conductance(links["front_gallery_wall"])
+        G_mg = self._fixed_conductance(links["main_gallery_wall"])
+        G_hg = self._fixed_conductance(links["head_gallery_wall"])
+        G_vt = self._fixed_conductance(links["valvetrain_oil_cam_carrier"])
+        mist = [(self._fixed_conductance(lk), si[lk.a]) for lk in links.values() if lk.b == "crankcase_mist"]
+        G_mist = sum(G for G, _ in mist)
+        G_film = self._fixed_conductance(links["film_to_shell"])
+        G_film2 = self._fixed_conductance(links["film_to_journal"])
+        eps_oc = num(links["oil_cooler"].params["effectiveness"])
+        C_cool_oc = num(links["oil_cooler"].params["mdot_b"]) * p["cp_coolant"]
+        # --- coolant: properties (coolant module fits), forced convection, Chen boiling, radiator
+        rho_c, k_c, cp_c, mu_c = coolant._RHO, coolant._K, coolant._CP, coolant._MU_VTF
+        T_zero = coolant.T_ZERO_C
+        D_h, v_ref, h_min = p["D_COOL_HYD"], p["v_coolant_ref"], p["h_coolant_min"]
+        T_sat, sigma, h_fg, rho_v = p["T_sat_coolant"], p["sigma_coolant"], p["h_fg_coolant"], p["rho_v_coolant"]
+        fz_const = 0.00122 / (sigma ** 0.5 * h_fg ** 0.24 * rho_v ** 0.24)
+        walls = [(p[f"A_coolant_{w}"], si[w]) for w in _WALLS]
+        UA, T_th, dT_th = p["UA_radiator"], p["T_thermostat"], p["dT_thermostat"]
+        # --- friction: PNH terms (Table 4.1 revised coefficients of thermograph.physics.friction)
+        R = friction.REVISED
+        B, S, Vd = p["BORE"], p["STROKE"], p["V_SWEPT"]
+        Nmin = p["N_friction_min"]
+        N0 = _default(friction.piston_ring_fmep, "N_0")
+        bss = B ** 2 * S * ncyl
+        f_cs = R["C_cs"] * D / bss
+        f_mb = R["C_cb"] * D ** 3 * L * nb / bss                       # x Nf x viscosity factor (film)
+        f_td = R["C_td"] * D ** 2 * nb / ncyl                          # x Nf^2
+        f_ps = R["C_ps"] * 2 * S / 60 / B                              # x Nf x factor^(1/2) (liner_mid)
+        f_pr = R["C_pr"] / B ** 2                                      # x (1 + N0/Nf) x factor^(1/2)
+        f_be = R["C_be"] * Dbe ** 3 * Lbe * ncyl / bss                 # x Nf x factor (film)
+        f_vs = R["C_vs"]
+        f_cb = R["C_vb"] * p["N_cam_bearings"] / bss                   # x Nf x factor (head)
+        nv, Lv = p["NUM_VALVES"], p["MAX_VALVE_LIFT"]
+        f_ff = R["C_ff"] * nv / (S * ncyl)                             # x (1 + N0/Nf)
+        mm = friction._MM
+        f_oh = R["C_oh"] * (Lv * mm) ** 1.5 * nv / (B * mm * S * mm * ncyl)   # x sqrt(Nf) x factor (head)
+        f_om = R["C_om"] * Lv * nv / (S * ncyl)                        # x (1 + N0/Nf)
+        pumps = [[_default(fn, k) for k in ("alpha", "beta", "gamma")]
+                 for fn in (friction.coolant_pump_fmep, friction.oil_pump_fmep, friction.fuel_pump_fmep)]
+        (a_cp, b_cp, g_cp), (a_op, b_op, g_op), (a_fp, b_fp, g_fp) = pumps
+        frac_vt = num(g.frictions["cam_bearings"].heat_to["valvetrain"])
+        # --- fuel and pumping (Eq. 3.35-3.37, 6.4-6.6) and the gas side (Eq. 3.4-3.10)
+        eta_c, eta_gi, Q_LHV, phi = p["eta_c"], p["eta_gi"], p["Q_LHV"], p["phi"]
+        eta_v = _default(pumping.fuel_newton_step, "eta_v")
+        afr = _default(pumping.fuel_newton_step, "AFR_s") / phi
+        R_air = _default(pumping.intake_manifold_pressure, "R")
+        ea, eb, ec = pumping.EQ_6_5
+        n_fuel_steps = sum(1 for k in g.signals if k.startswith("m_fuel_")) - 1
+        A_cyl = sum(p[f"A_gas_{k}"] for k in g.sources["gas_cylinder"].to)
+        A_port = sum(p[f"A_exhport_{k}"] for k in g.sources["gas_exhaust_port"].to)
+        C1, C2, m_gas_min = p["C1_qc1c2"], p["C2_qc1c2"], p["m_gas_min"]
+        srf = 1.0 + 0.0002 * p["spark_retard"] ** 2
+        tga = [_default(gas_side.effective_gas_temperature, k) for k in ("a", "b", "c", "d", "slope")]
+        mu0, Tg0, S_mu = (_default(gas_side.gas_viscosity, k) for k in ("mu0", "T0", "S"))
+        k0, S_k = _default(gas_side.gas_conductivity, "k0"), _default(gas_side.gas_conductivity, "S")
+        gas_cache = {}
+
+        def gas_at(T_amb):
+            """Effective gas temperature (Eq. 3.7) and its gas-side factors, once per ambient temperature."""
+            a, b, c, d, slope = tga
+            T_ga = 1.0 / (a - b * phi + c * phi ** 2 - d * phi ** 3) + slope * (T_amb - 300.0)
+            mu_g = mu0 * (T_ga / Tg0) ** 1.5 * (Tg0 + S_mu) / (T_ga + S_mu)
+            k_g = k0 * (T_ga / Tg0) ** 1.5 * (Tg0 + S_k) / (T_ga + S_k)
+            out = (T_ga, 4.0 / (math.pi * B * mu_g), C1 * A_cyl * k_g / B * srf, C1 * C2 * A_port * k_g / B * srf)
+            gas_cache[T_amb] = out
+            return out
+
+        z = np.empty(nz)
+        z_T = z[:n]
+        exp, sqrt, tanh, log10, atan = math.exp, math.sqrt, math.tanh, math.log10, math.atan
+
+        def rhs(t, x, u):
+            """dT/dt [K/s] (and the energy integrals' powers [W] with audit) at temperatures ``x`` [K], inputs ``u``."""
+            x = np.asarray(x, dtype=float)
+            T = x.tolist()
+            N, torque, T_amb, P_heater = u if type(u) is list else np.asarray(u, dtype=float).tolist()
+            Nf = N if N > Nmin else Nmin
+            T_sump, T_cool = T[i_sump], T[i_cool]
+            # oil flows (Sec. 5.4-5.8): gallery pressure, viscosity of the sump oil
+            P_gal = P_rel * (N / N_rel if N < N_rel else 1.0)
+            mu = A_v * exp(B_v / (T_sump - C_v))
+            m_mb = k_mb_N * N + k_mb_P * P_gal / mu + m_min
+            m_be = k_be * P_gal / mu + m_min
+            m_hd = k_head * sqrt(P_gal / P_rel) + m_min
+            Re_h = d_j * rho_o / mu * sqrt(2.0 * P_gal / rho_o)
+            C_d = 1.0 / (inv_cdu + 20.0 / Re_h * (1.0 + 2.25 * lod)
+                         - 0.005 * lod / (1.0 + 7.5 * log10(0.00015 * Re_h) ** 2))
+            m_jt = (n_jets * rho_o * 0.5 * (1.0 + tanh((P_amb + P_gal - P_open) / P_width))
+                    * C_d * A_o * sqrt(2.0 * P_gal / rho_o) + m_min)
+            m_pump = m_be + m_hd + m_jt + m_mb
+            # friction (Eq. 4.5-4.10): viscosity factors exp(n B (1/(T-C) - 1/(T0-C))) at the local temperatures
+            Pfac = 1000.0 * Vd * N / 120.0              # W per kPa of FMEP
+            bn = 1.0 + N0 / Nf
+            vf_lm = exp(0.5 * B_v * (1.0 / (T[i_lm] - C_v) - inv0))
+            vf_hd = exp(B_v * (1.0 / (0.5 * T[i_he] + 0.5 * T[i_hi] - C_v) - inv0))
+            e_s = B_v * (1.0 / (T_sump - C_v) - inv0)
+            P_cs = f_cs * Pfac
+            fm_liner = (f_ps * Nf + f_pr * bn) * vf_lm     # skirt + rings
+            fm_cam = [f_vs, f_cb * Nf * vf_hd, f_ff * bn, f_oh * sqrt(Nf) * vf_hd, f_om * bn]
+            fm_cp = a_cp + b_cp * Nf + g_cp * Nf * Nf
+            fm_op = a_op + (b_op * Nf + g_op * Nf * Nf) * exp(0.6 * e_s)
+            fm_fp = a_fp + (b_fp * Nf + g_fp * Nf * Nf) * exp(0.5 * e_s)
+            fm_td = f_td * Nf * Nf
+            # the oil streams in flow order (Eq. 3.17-3.19): pump, filter/cooler, front and main gallery
+            Cp_pump = m_pump * cp_o
+            T_pump = T_sump + fm_op * Pfac / Cp_pump
+            Q_oc = eps_oc * (Cp_pump if Cp_pump < C_cool_oc else C_cool_oc) * (T_pump - T_cool)   # Eq. 5.15
+            T_fc = T_pump - Q_oc / Cp_pump
+            T_fg = (Cp_pump * T_fc + G_fg * (T[i_cu] - 0.5 * T_fc)) / (Cp_pump + 0.5 * G_fg)
+            T_mg = (Cp_pump * T_fg + G_mg * (T[i_gr] - 0.5 * T_fg)) / (Cp_pump + 0.5 * G_mg)
+            # bearing film (Eq. 5.16-5.17): main-bearing friction heat at its own temperature, Newton's method
+            C_f = (m_be + m_mb) * cp_o
+            G_sum = G_film + G_film2
+            q_ext = C_f * T_mg + G_film * T[i_shell] + G_film2 * T[i_jour] + fm_td * Pfac
+            k_f = f_mb * Nf * Pfac
+            T_f = T_mg
+            for _ in range(50):
+                c = 1.0 / (T_f - C_v)
+                P_mb = k_f * exp(B_v * (c - inv0))
+                r = q_ext - (C_f + G_sum) * T_f + P_mb
+                dr = -(C_f + G_sum) - P_mb * B_v * c * c
+                step = r / dr
+                step = 50.0 if step > 50.0 else -50.0 if step < -50.0 else step
+                T_f -= step
+                if abs(step) < 1e-9:
+                    break
             else:
-                Tn = T0
-                for _ in range(50):
-                    r0, r1 = res(Tn), res(Tn + 1e-4)
-                    step = max(-50.0, min(50.0, r0 / ((r1 - r0) / 1e-4)))
-                    Tn -= step
-                    if abs(step) < 1e-9:
-                        break
-            res(Tn)
-        Ts = np.array([T[s] for s in self.states])
-        Q = np.zeros(len(self.states))
-        q = self.G_ss * (Ts[self.a_ss] - Ts[self.b_ss])
-        np.subtract.at(Q, self.a_ss, q)
-        np.add.at(Q, self.b_ss, q)
-        for lk, G in self.other_fixed:
-            qq = G * (self._see(lk.a, T, v) - self._see(lk.b, T, v))
-            self._add(Q, lk.a, -qq)
-            self._add(Q, lk.b, qq)
-        for lk, kind, f in self.var_fns:
-            T_see = {k: self._see(k, T, v) for k in (lk.a, lk.b)}
-            qq = self._var_link(lk, kind, f, v, {**T, **T_see})
-            self._add(Q, lk.a, -qq)
-            self._add(Q, lk.b, qq)
-        for fl in g.flows.values():
-            cp = self.cp[fl.a] if self.cp[fl.a] is not None else self.cp[fl.b]
-            H = self._call(self.flow_fn[fl.name], v) * cp * T[fl.a]
-            self._add(Q, fl.a, -H)
-            self._add(Q, fl.b, H)
-        for s, f, to in self.sources:
-            P = self._call(f, v)
-            for node, frac in to.items():
-                self._add(Q, node, frac * P)
-        N = v[self.iN]
-        for fr, f, to, Vd in self.frictions:
-            P = self._call(f, v) * 1000 * Vd * N / 120
-            for node, frac in to.items():
-                self._add(Q, node, frac * P)
-        return Q / self.C
+                raise ThermographError(f"the bearing film balance did not converge at t = {t:.3f} s")
+            vf_f = exp(B_v * (1.0 / (T_f - C_v) - inv0))
+            P_mb = k_f * vf_f
+            P_be = f_be * Nf * vf_f * Pfac
+            T_beo = T_f + P_be / (m_be * cp_o)
+            # jets: Easter's coefficient (Eq. 5.11) at the main-gallery oil viscosity
+            mu_j = A_v * exp(B_v / (T_mg - C_v))
+            Re_j = rho_o * (m_jt / (n_jets * rho_o) / A_o) * d_j / mu_j
+            G_j = k_h_jet * Re_j ** ey * (cp_o * mu_j / k_o) ** ez * A_jet
+            Cj = m_jt * cp_o
+            T_j = (Cj * T_mg + G_j * (T[i_pc] - 0.5 * T_mg)) / (Cj + 0.5 * G_j)
+            q_jet = G_j * (T[i_pc] - 0.5 * (T_mg + T_j))
+            # crankcase mist: the drains mixed with the walls' convection (outlet temperature)
+            sGT = 0.0
+            for G, i in mist:
+                sGT += G * T[i]
+            m_mist = m_be + m_jt + m_mb
+            T_cm = (cp_o * (m_be * T_beo + m_mb * T_f + m_jt * T_j) + sGT) / (m_mist * cp_o + G_mist)
+            # head gallery and valvetrain (its share of the valvetrain friction)
+            Ch = m_hd * cp_o
+            T_hg = (Ch * T_mg + G_hg * (T[i_cc] - 0.5 * T_mg)) / (Ch + 0.5 * G_hg)
+            P_cam = [f * Pfac for f in fm_cam]
+            T_vt = (Ch * T_hg + G_vt * T[i_cc] + frac_vt * sum(P_cam)) / (Ch + G_vt)
+            # coolant side: properties at T_coolant, Dittus-Boelter with a floor, Chen's boiling above saturation
+            tc = T_cool - T_zero
+            rho_l = rho_c[0] + rho_c[1] * tc + rho_c[2] * tc ** 2
+            k_l = k_c[0] + k_c[1] * tc + k_c[2] * tc ** 2
+            cp_l = cp_c[0] + cp_c[1] * tc + cp_c[2] * tc ** 2
+            mu_l = exp(mu_c[0] + mu_c[1] / (T_cool - mu_c[2]))
+            Re_c = D_h * N * rho_l * v_ref / (3000.0 * mu_l)
+            h_db = 0.023 * Re_c ** 0.8 * (cp_l * mu_l / k_l) ** 0.4 * k_l / D_h
+            h_c = h_db if h_db > h_min else h_min
+            jackets = []
+            K_nb = None
+            for A, i in walls:
+                Tw = T[i]
+                q = h_c * (Tw - T_cool)
+                dT = Tw - T_sat
+                if dT > 0.0:
+                    if K_nb is None:
+                        K_nb = (fz_const * k_l ** 0.79 * cp_l ** 0.45 * rho_l ** 0.49 / mu_l ** 0.29
+                                * (0.9622 - 0.5822 * atan(Re_c / 6.18e4)))
+                        c_dp = h_fg / (T_sat * (1.0 / rho_v - 1.0 / rho_l))
+                    q += K_nb * dT ** 0.24 * (c_dp * dT) ** 0.75 * dT
+                jackets.append(A * q)
+            op = (T_cool - T_th) / dT_th
+            Q_rad = UA * (T_cool - T_amb) * (0.0 if op < 0.0 else 1.0 if op > 1.0 else op)
+            # fuel/pumping loop: fixed Newton steps on m_f = k (BMEP + FMEP + PMEP(m_f)) (Eq. 3.37, 6.4-6.6)
+            FMEP = (f_cs + fm_liner + f_mb * Nf * vf_f + fm_td + f_be * Nf * vf_f + sum(fm_cam) + fm_cp + fm_op
+                    + fm_fp)
+            base = 4.0 * math.pi * (torque if torque > 0.0 else 0.0) / Vd + 1000.0 * FMEP
+            kf = Vd * Nf / 120.0 / (Q_LHV * eta_c * eta_gi)
+            vol = Vd * Nf / 120.0 * eta_v
+            m_f = kf * (base + 0.2 * BAR)
+            for _ in range(n_fuel_steps):
+                m_a = m_f * afr
+                P_man = m_a / vol * R_air * T_amb
+                m_ex = m_a + m_f
+                P_ex = (ea * m_ex * m_ex + eb * m_ex + ec) * BAR
+                pmep = (0.3 * (P_ex - P_man) / BAR + 0.03 * P_amb / P_man + 0.2) * BAR
+                dP_man = P_man / m_f
+                slope = (0.3 * ((2.0 * ea * m_ex + eb) * BAR * (m_ex / m_f) - dP_man)
+                         - 0.03 * P_amb * BAR / P_man ** 2 * dP_man)
+                m_f = m_f - (m_f - kf * (base + pmep)) / (1.0 - kf * slope)
+            m_fuel = N * (m_f if m_f > 0.0 else 0.0) / Nf
+            # gas-side heat (Eq. 3.5-3.6), driven by T_ga - T_coolant
+            T_ga, k_Re, k_cyl, k_port = gas_cache.get(T_amb) or gas_at(T_amb)
+            m_g = m_fuel * (afr + 1.0) / ncyl
+            Re_g = k_Re * (m_g if m_g > m_gas_min else m_gas_min)
+            drive = (T_ga - T_cool) * Re_g ** 0.7
+            # everything linear: one product (columns in the order of z_names, temperatures relative to T_amb)
+            np.subtract(x, T_amb, out=z_T)
+            z[n:] = [0.0, 0.5 * (T_fc + T_fg) - T_amb, 0.5 * (T_fg + T_mg) - T_amb, 0.5 * (T_mg + T_hg) - T_amb,
+                     T_vt - T_amb, T_cm - T_amb, T_f - T_amb, q_jet, *jackets, Q_rad, Q_oc, k_cyl * drive, k_port * drive, P_heater,
+                     P_cs, P_mb, fm_td * Pfac, f_ps * Nf * vf_lm * Pfac, f_pr * bn * vf_lm * Pfac, P_be, *P_cam,
+                     fm_cp * Pfac, fm_op * Pfac,
+                     Cp_pump * T_sump, m_mist * cp_o * T_cm, Ch * T_vt]
+            return M @ z
 
-    def _see(self, node, T, v):
-        n = self.g.nodes[node]
-        if n.kind == "stream" and n.film_temperature == "mean":
-            return 0.5 * (self._inlet(node, v, T) + T[node])
-        return T[node]
+        return rhs
 
-    def _add(self, Q, node, val):
-        i = self._state_pos.get(node) if hasattr(self, "_state_pos") else None
-        if i is None:
-            self._state_pos = {s: k for k, s in enumerate(self.states)}
-            i = self._state_pos.get(node)
-        if i is not None:
-            Q[i] += val
+
+_WALLS = ["liner_top", "liner_mid", "liner_bottom", "jacket_wall", "block_deck", "head_deck", "head_intake",
+          "head_exhaust"]
+
+
+_FRICTIONS_HEATING = ["crank_seals", "main_bearings", "turbulent_dissipation", "piston_skirt", "piston_rings",
+                      "big_ends", "cam_seals", "cam_bearings", "flat_follower", "oscillating_hydrodynamic",
+                      "oscillating_mixed", "coolant_pump", "oil_pump"]
+
+
+def _elements(g) -> dict[str, str]:
+    """Fingerprints of the graph's equations: topology, signals, flows, sources, friction terms, variable links."""
+    out = {"topology": _fingerprint(sorted((n.name, n.kind, n.film_temperature) for n in g.nodes.values())
+                                    + sorted((lk.name, lk.kind, lk.a, lk.b) for lk in g.links.values()))}
+    for k, (e, _) in g.signals.items():
+        out[f"signal:{k}"] = _fingerprint(e)
+    for f in g.flows.values():
+        out[f"flow:{f.name}"] = _fingerprint((f.a, f.b, f.mdot))
+    for s in g.sources.values():
+        out[f"source:{s.name}"] = _fingerprint((s.power, sorted(s.to.items())))
+    for fr in g.frictions.values():
+        out[f"friction:{fr.name}"] = _fingerprint((fr.fmep, sorted(fr.heat_to.items())))
+    for lk in g.links.values():
+        if lk.kind in ("heat", "exchanger") or lk.name == "jet_cooling_piston_crown":
+            out[f"link:{lk.name}"] = _fingerprint(sorted(lk.params.items()))
+    out["displacement"] = _fingerprint(g.displacement)
+    return out
+
+
+def _check_structure(g):
+    """Refuse a graph whose equations are not the VIPER equations written here."""
+    have = _elements(g)
+    changed = sorted(k for k in set(have) | set(EXPECTED) if have.get(k) != EXPECTED.get(k))
+    if changed:
+        raise ThermographError(f"the hand-written reference is the VIPER model of engines/viper.xlsx; this graph "
+                               f"differs in {', '.join(changed[:8])}{' ...' if len(changed) > 8 else ''}: update "
+                               f"the reference (and EXPECTED) by hand")
+    if [fr.name for fr in g.frictions.values() if fr.heat_to] != _FRICTIONS_HEATING:
+        raise ThermographError("the friction terms are not in the order the reference writes their powers")
+
+
+# ---------------------------------------------------------------------- inputs, integration, the check
+class Inputs:
+    """The schedule's inputs at one time as a list of floats: linear interpolation by hand (as ``np.interp``)."""
+
+    def __init__(self, schedule, names, nominal):
+        from thermograph.simulate.inputs import Series
+        self.schedule, self.names, self.nominal = schedule, list(names), np.asarray(nominal, dtype=float)
+        self.cols = []
+        for i, name in enumerate(self.names):
+            sig = schedule.signals.get(name, float(self.nominal[i]))
+            if isinstance(sig, (int, float, np.floating)):
+                self.cols.append(float(sig))
+            elif isinstance(sig, Series):
+                self.cols.append((sig.kind, sig.time.tolist(), sig.values.tolist()))
+            else:
+                self.cols = None  # a function of time: the schedule's own evaluation
+                break
+
+    def __call__(self, t):
+        if self.cols is None:
+            return self.schedule.matrix(self.names, self.nominal, t).tolist()
+        out = []
+        for c in self.cols:
+            if type(c) is float:
+                out.append(c)
+                continue
+            kind, ts, vs = c
+            j = bisect.bisect_right(ts, t) - 1
+            if j < 0:
+                out.append(vs[0])
+            elif j >= len(ts) - 1:
+                out.append(vs[-1])
+            elif kind == "previous":
+                out.append(vs[j])
+            else:
+                out.append(vs[j] + (vs[j + 1] - vs[j]) / (ts[j + 1] - ts[j]) * (t - ts[j]))
+        return out
 
 
 def run(ref, schedule, t_end, x0, rtol=1e-6, atol=1e-6, t_eval=None):
-    """Integrate the reference with scipy's BDF (finite-difference Jacobian), outputs at ``t_eval``."""
-    names = ref.inputs
-    nominal = np.array([ref.g.inputs[i].nominal for i in names], dtype=float)
-    fun = lambda t, x: ref.rhs(t, x, schedule.matrix(names, nominal, t))  # noqa: E731
-    sol = BDF(fun, 0.0, np.asarray(x0, dtype=float), t_end, rtol=rtol, atol=atol)
-    out, i = [], 0
-    t_eval = np.asarray(t_eval if t_eval is not None else [t_end])
-    while sol.status == "running":
-        sol.step()
-        j = i
-        while j < len(t_eval) and t_eval[j] <= sol.t:
-            j += 1
-        if j > i:
-            out.append(np.atleast_2d(sol.dense_output()(t_eval[i:j])).reshape(len(x0), -1))
-            i = j
-    return np.concatenate(out, axis=1), sol.nfev
+    """Integrate the reference with scipy's BDF from temperatures ``x0`` [K]; temperatures at ``t_eval`` [s].
+
+    As thermograph's ``simulate``: one BDF segment between the schedule's breakpoints,
+    the energy integrals (with ``ref.audit``) with ``atol`` times 1e3 J. The Jacobian
+    is forward differences over the temperature columns (step 1e-7 max(|T|, 1 K)),
+    one evaluation per state; the energy integrals do not feed back (zero columns).
+    Returns (temperatures (n, len(t_eval)) [K], number of right-hand-side evaluations).
+    """
+    n = ref.n
+    q = len(ref.quadrature_names) if ref.audit else 0
+    inputs = Inputs(schedule, ref.inputs, [ref.g.inputs[i].nominal for i in ref.inputs])
+    rhs = ref.rhs
+    fun = lambda t, z: rhs(t, z[:n], inputs(t))  # noqa: E731
+    counter = {"jac": 0}
+
+    def jac(t, z):
+        u = inputs(t)
+        x = np.array(z[:n], dtype=float)
+        f0 = rhs(t, x, u)
+        J = np.zeros((n + q, n + q))
+        for j in range(n):
+            h = 1e-7 * max(abs(x[j]), 1.0)
+            xj = x[j]
+            x[j] = xj + h
+            J[:, j] = (rhs(t, x, u) - f0) / h
+            x[j] = xj
+        counter["jac"] += n + 1
+        return J
+
+    atol_vec = atol * np.concatenate([np.ones(n), np.full(q, 1e3)])
+    t_eval = np.asarray(t_eval if t_eval is not None else [t_end], dtype=float)
+    stops = np.concatenate([[0.0], schedule.breakpoints(ref.inputs, 0.0, t_end), [t_end]])
+    z = np.concatenate([np.asarray(x0, dtype=float), np.zeros(q)])
+    out, i, nfev = [], 0, 0
+    if t_eval[0] == 0.0:
+        out.append(z[:n, None].copy())
+        i = 1
+    for t0, t1 in zip(stops[:-1], stops[1:]):
+        sol = BDF(fun, t0, z, t1, rtol=rtol, atol=atol_vec, jac=jac)
+        while sol.status == "running":
+            sol.step()
+            if sol.status == "failed":
+                raise ThermographError(f"the reference run failed at t = {sol.t:.3f} s")
+            j = i
+            while j < len(t_eval) and t_eval[j] <= sol.t:
+                j += 1
+            if j > i:
+                out.append(np.atleast_2d(sol.dense_output()(t_eval[i:j])).reshape(n + q, -1)[:n])
+                i = j
+        nfev += sol.nfev
+        z = sol.y
+    return np.concatenate(out, axis=1), nfev + counter["jac"]
 
 
-def check(spec="fixed:2000:30:1500", rtol=1e-6, quiet=False) -> dict:
-    """Temperatures of thermograph and of the reference over one schedule; timings per evaluation and per cycle."""
+#: The states of the RHS check: cold start, mid-warm and fully warm, each at idle and at 2000 rev/min.
+CHECK_STATES = {"cold": 298.15, "mid-warm": 335.0, "fully warm": 370.0}
+CHECK_POINTS = {"idle": (750.0, 0.0), "2000 rev/min": (2000.0, 30.0)}
+
+
+def _states(model):
+    """Temperature vectors [K] of the RHS check: uniform cold, and uneven warm-ups (a seeded spread of +-15 K,
+    hot walls around the liners and head above coolant saturation for the fully warm one)."""
+    rng = np.random.default_rng(8)
+    out = {}
+    for name, T in CHECK_STATES.items():
+        x = np.full(model.n, T)
+        if name != "cold":
+            x = x + 15.0 * (rng.random(model.n) - 0.5)
+        if name == "fully warm":  # Chen's boiling term is active above T_sat (392.3 K in the workbook)
+            for w in ("liner_top", "head_deck", "head_exhaust"):
+                x[model.states.index(w)] = 405.0
+        out[name] = x
+    return out
+
+
+def _median_us(f, calls=200, rounds=15):
+    """Median over ``rounds`` of the mean time of ``calls`` calls [us]."""
+    per = []
+    for _ in range(rounds):
+        t = time.perf_counter()
+        for _ in range(calls):
+            f()
+        per.append((time.perf_counter() - t) / calls)
+    return 1e6 * float(np.median(per))
+
+
+def check(spec="fixed:2000:30:1500", rtol=1e-6, quiet=False, lambdified=False) -> dict:
+    """Thermograph against the reference: RHS at six states, temperatures over ``spec``, timings.
+
+    Per-RHS times are medians of many calls at the same warm state in this process,
+    thermograph's ``model.rhs`` (30 temperatures and 105 energy integrals) against the
+    reference with the same energy integrals (``audit``) and with the temperatures
+    only. Per-cycle times: ``thermograph.simulate.run.simulate(..., start="cold",
+    method="BDF")`` against :func:`run` of the reference with the energy integrals
+    (the same ODE system and tolerances) and without. ``lambdified`` uses the first
+    reference (``reference_lambdified.py``, temperatures only) instead.
+    """
     from thermograph.compile import compile_graph
     from thermograph.engine.cycles import get_cycle
-    from thermograph.simulate import Schedule, simulate
     from thermograph.sheets.workbook import read_workbook
+    from thermograph.simulate import Schedule
+    from thermograph.simulate.run import simulate
     g = read_workbook(ROOT / "engines" / "viper.xlsx")
     t0 = time.perf_counter()
-    ref = Reference(g)
+    if lambdified:
+        from reference_lambdified import LambdifiedReference
+        ref = ref_t = LambdifiedReference(g)
+        ref.n, ref.audit = len(ref.states), False
+    else:
+        ref = Reference(g, audit=True)
+        ref_t = Reference(g, audit=False)
     setup = time.perf_counter() - t0
     m = compile_graph(g)
-    assert list(m.states) == ref.states
+    if list(m.states) != list(ref.states) or (ref.audit and list(m.quadrature_names) != ref.quadrature_names):
+        raise ThermographError("the reference's states or energy integrals differ from thermograph's")
     sched = Schedule.from_cycle(get_cycle(spec))
     sched.signals["T_amb"] = 298.15
-    # one right-hand side at a warm, uneven state: the two assemblies must agree to rounding
-    rng = np.random.default_rng(1)
-    x = 330.0 + 40.0 * rng.random(m.n)
+    # right-hand sides at six states: relative difference per component, floor 1e-6 (K/s or W)
+    u0 = np.array(m.input_nominal, dtype=float)
+    dev_T, dev_E, worst = 0.0, 0.0, ""
+    for sname, x in _states(m).items():
+        for pname, (N, tq) in CHECK_POINTS.items():
+            u = u0.copy()
+            u[m.inputs.index("N")], u[m.inputs.index("torque")] = N, tq
+            z = np.concatenate([x, np.zeros(m.q)])
+            d_tg = m.rhs(300.0, z, u, m.switch_initial)
+            d_ref = ref.rhs(300.0, x, u)
+            k = len(d_ref)
+            rel = np.abs(d_tg[:k] - d_ref) / np.maximum(np.abs(d_tg[:k]), 1e-6)
+            if rel[: m.n].max() > dev_T:
+                dev_T, worst = float(rel[: m.n].max()), f"{sname}, {pname}, {m.states[int(rel[: m.n].argmax())]}"
+            if k > m.n:
+                dev_E = max(dev_E, float(rel[m.n:].max()))
+    # per-RHS timings at one warm state, interleaved so that both see the same load
+    x = _states(m)["mid-warm"]
     u = sched.matrix(m.inputs, m.input_nominal, 300.0)
-    d_tg = m.rhs(300.0, np.concatenate([x, np.zeros(m.q)]), u, m.switch_initial)[: m.n]
-    d_ref = ref.rhs(300.0, x, u)
-    rhs_dev = float(np.max(np.abs(d_tg - d_ref) / np.maximum(np.abs(d_ref), 1e-6)))
-
-    def per_call(f, n=200):
-        best = np.inf
-        for _ in range(3):
-            t = time.perf_counter()
-            for _ in range(n):
-                f()
-            best = min(best, (time.perf_counter() - t) / n)
-        return best
-
-    z = np.concatenate([x, np.zeros(m.q)])
-    tg_us = 1e6 * per_call(lambda: m.rhs(300.0, z, u, m.switch_initial))
-    ref_us = 1e6 * per_call(lambda: ref.rhs(300.0, x, u), 50)
+    z, ul, s0 = np.concatenate([x, np.zeros(m.q)]), u.tolist(), m.switch_initial
+    tg_us = ref_us = reft_us = np.inf
+    times = {"tg": [], "ref": [], "reft": []}
+    calls = 20 if lambdified else 200
+    for _ in range(5):
+        times["tg"].append(_median_us(lambda: m.rhs(300.0, z, u, s0), 200, 3))
+        times["ref"].append(_median_us(lambda: ref.rhs(300.0, x, ul), calls, 3))
+        times["reft"].append(_median_us(lambda: ref_t.rhs(300.0, x, ul), calls, 3))
+    tg_us, ref_us, reft_us = (float(np.median(times[k])) for k in ("tg", "ref", "reft"))
+    # whole cycles from cold, the same BDF and tolerances
     t_end = float(sched.duration)
     t_eval = np.arange(0.0, t_end + 0.5, 10.0)
+    load0 = os.getloadavg()
     t = time.perf_counter()
-    r = simulate(m, sched, t_end, start=298.15, rtol=rtol, atol=rtol, t_eval=t_eval)
+    r = simulate(m, sched, t_end, start="cold", method="BDF", rtol=rtol, atol=rtol, t_eval=t_eval)
     tg_cycle = time.perf_counter() - t
+    x0 = np.full(m.n, 298.15)
     t = time.perf_counter()
-    Tref, nfev_ref = run(ref, sched, t_end, np.full(m.n, 298.15), rtol=rtol, atol=rtol, t_eval=t_eval)
+    Tref, nfev_ref = run(ref, sched, t_end, x0, rtol=rtol, atol=rtol, t_eval=t_eval)
     ref_cycle = time.perf_counter() - t
-    dev = float(np.max(np.abs(Tref - r.T)))
-    out = {"cycle": spec, "rhs_rel_dev": rhs_dev, "max_dT_K": dev, "rhs_us_thermograph": tg_us,
-           "rhs_us_reference": ref_us, "rhs_ratio": tg_us / ref_us, "cycle_s_thermograph": tg_cycle,
-           "cycle_s_reference": ref_cycle, "cycle_ratio": tg_cycle / ref_cycle, "nfev_thermograph": r.stats.nfev,
-           "nfev_reference": int(nfev_ref), "reference_setup_s": setup}
+    if lambdified:
+        Tref_t, nfev_t, reft_cycle = Tref, nfev_ref, ref_cycle
+    else:
+        t = time.perf_counter()
+        Tref_t, nfev_t = run(ref_t, sched, t_end, x0, rtol=rtol, atol=rtol, t_eval=t_eval)
+        reft_cycle = time.perf_counter() - t
+    load1 = os.getloadavg()
+    out = {"cycle": spec, "rhs_rel_dev": max(dev_T, dev_E), "rhs_rel_dev_T": dev_T, "rhs_rel_dev_E": dev_E,
+           "rhs_worst": worst, "max_dT_K": float(np.max(np.abs(Tref - r.T))),
+           "max_dT_K_temperatures_only": float(np.max(np.abs(Tref_t - r.T))),
+           "rhs_us_thermograph": tg_us, "rhs_us_reference": ref_us, "rhs_us_reference_temperatures_only": reft_us,
+           "rhs_ratio": tg_us / ref_us, "rhs_ratio_temperatures_only": tg_us / reft_us,
+           "cycle_s_thermograph": tg_cycle, "cycle_s_reference": ref_cycle,
+           "cycle_s_reference_temperatures_only": reft_cycle, "cycle_ratio": tg_cycle / ref_cycle,
+           "cycle_ratio_temperatures_only": tg_cycle / reft_cycle, "nfev_thermograph": r.stats.nfev,
+           "nfev_reference": int(nfev_ref), "nfev_reference_temperatures_only": int(nfev_t),
+           "reference_setup_s": setup, "reference": "lambdified" if lambdified else "hand-written",
+           "load_before": [round(v, 2) for v in load0], "load_after": [round(v, 2) for v in load1]}
     if not quiet:
         print("  ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in out.items()))
     return out
 
 
 if __name__ == "__main__":
-    for spec in (sys.argv[1:] or ["fixed:2000:30:1500", "anedc"]):
-        check(spec)
+    args = sys.argv[1:]
+    lam = "--lambdified" in args
+    for spec in ([a for a in args if a != "--lambdified"] or ["fixed:2000:30:1500", "anedc"]):
+        check(spec, lambdified=lam)
