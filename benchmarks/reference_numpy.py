@@ -50,7 +50,7 @@ from scipy.integrate import BDF
 
 from thermograph.errors import ThermographError
 from thermograph.graph import parameters as parammod
-from thermograph.physics import bearings, coolant, friction, fuel, gas_side, jets, pumping
+from thermograph.physics import bearings, coolant, friction, gas_side, jets, pumping
 
 ROOT = Path(__file__).resolve().parents[1]
 BAR = 1e5  # Pa
@@ -193,10 +193,8 @@ class Reference:
         for s in g.sources.values():
             vec = np.zeros(len(names))
             vec[col[f"Q:{s.name}"]] = 1.0
-            inside = 0.0
             for node, frac in s.to.items():
                 put(node, vec, self.num(frac))
-                inside += self.num(frac) if g.nodes[node].kind != "boundary" else 0.0
             quad.append(vec)
             qnames.append(s.name)
             # as thermograph: unless the fractions inside add up to 1 as written, the rest has its own integral
@@ -377,11 +375,14 @@ class Reference:
             m_mb = k_mb_N * N + k_mb_P * P_gal / mu + m_min
             m_be = k_be * P_gal / mu + m_min
             m_hd = k_head * sqrt(P_gal / P_rel) + m_min
-            Re_h = d_j * rho_o / mu * sqrt(2.0 * P_gal / rho_o)
-            C_d = 1.0 / (inv_cdu + 20.0 / Re_h * (1.0 + 2.25 * lod)
-                         - 0.005 * lod / (1.0 + 7.5 * log10(0.00015 * Re_h) ** 2))
-            m_jt = (n_jets * rho_o * 0.5 * (1.0 + tanh((P_amb + P_gal - P_open) / P_width))
-                    * C_d * A_o * sqrt(2.0 * P_gal / rho_o) + m_min)
+            if P_gal > 0.0:
+                Re_h = d_j * rho_o / mu * sqrt(2.0 * P_gal / rho_o)
+                C_d = 1.0 / (inv_cdu + 20.0 / Re_h * (1.0 + 2.25 * lod)
+                             - 0.005 * lod / (1.0 + 7.5 * log10(0.00015 * Re_h) ** 2))
+                m_jt = (n_jets * rho_o * 0.5 * (1.0 + tanh((P_amb + P_gal - P_open) / P_width))
+                        * C_d * A_o * sqrt(2.0 * P_gal / rho_o) + m_min)
+            else:  # engine stopped: no pressure, no jet flow (C_d -> 0 as Re_h -> 0)
+                m_jt = m_min
             m_pump = m_be + m_hd + m_jt + m_mb
             # friction (Eq. 4.5-4.10): viscosity factors exp(n B (1/(T-C) - 1/(T0-C))) at the local temperatures
             Pfac = 1000.0 * Vd * N / 120.0              # W per kPa of FMEP
@@ -544,40 +545,51 @@ def _check_structure(g):
 
 # ---------------------------------------------------------------------- inputs, integration, the check
 class Inputs:
-    """The schedule's inputs at one time as a list of floats: linear interpolation by hand (as ``np.interp``)."""
+    """The schedule's inputs at one time as a list of floats [input units].
+
+    Linear interpolation by hand, as ``np.interp`` (held at the ends), one bisection
+    per time grid shared by several inputs (speed and torque of a drive cycle); a
+    step series (``"previous"``) holds the last sample; a function of time falls back
+    to the schedule's own evaluation.
+    """
 
     def __init__(self, schedule, names, nominal):
         from thermograph.simulate.inputs import Series
         self.schedule, self.names, self.nominal = schedule, list(names), np.asarray(nominal, dtype=float)
-        self.cols = []
+        self.const = [float(v) for v in self.nominal]
+        self.grids = []        # (times, kind, [(input index, values)])
+        self.fallback = False
         for i, name in enumerate(self.names):
             sig = schedule.signals.get(name, float(self.nominal[i]))
             if isinstance(sig, (int, float, np.floating)):
-                self.cols.append(float(sig))
+                self.const[i] = float(sig)
             elif isinstance(sig, Series):
-                self.cols.append((sig.kind, sig.time.tolist(), sig.values.tolist()))
+                ts = sig.time.tolist()
+                for grid in self.grids:
+                    if grid[0] == ts and grid[1] == sig.kind:
+                        grid[2].append((i, sig.values.tolist()))
+                        break
+                else:
+                    self.grids.append((ts, sig.kind, [(i, sig.values.tolist())]))
             else:
-                self.cols = None  # a function of time: the schedule's own evaluation
-                break
+                self.fallback = True
 
     def __call__(self, t):
-        if self.cols is None:
+        if self.fallback:
             return self.schedule.matrix(self.names, self.nominal, t).tolist()
-        out = []
-        for c in self.cols:
-            if type(c) is float:
-                out.append(c)
-                continue
-            kind, ts, vs = c
+        out = self.const.copy()
+        for ts, kind, cols in self.grids:
             j = bisect.bisect_right(ts, t) - 1
             if j < 0:
-                out.append(vs[0])
-            elif j >= len(ts) - 1:
-                out.append(vs[-1])
-            elif kind == "previous":
-                out.append(vs[j])
+                for i, vs in cols:
+                    out[i] = vs[0]
+            elif j >= len(ts) - 1 or kind == "previous":
+                for i, vs in cols:
+                    out[i] = vs[j]
             else:
-                out.append(vs[j] + (vs[j + 1] - vs[j]) / (ts[j + 1] - ts[j]) * (t - ts[j]))
+                w = (t - ts[j]) / (ts[j + 1] - ts[j])
+                for i, vs in cols:
+                    out[i] = vs[j] + (vs[j + 1] - vs[j]) * w
         return out
 
 
@@ -588,14 +600,16 @@ def run(ref, schedule, t_end, x0, rtol=1e-6, atol=1e-6, t_eval=None):
     the energy integrals (with ``ref.audit``) with ``atol`` times 1e3 J. The Jacobian
     is forward differences over the temperature columns (step 1e-7 max(|T|, 1 K)),
     one evaluation per state; the energy integrals do not feed back (zero columns).
-    Returns (temperatures (n, len(t_eval)) [K], number of right-hand-side evaluations).
+    Returns the temperatures (n, len(t_eval)) [K] and the solver's counts: ``nfev``
+    (evaluations by BDF), ``njev`` (Jacobians), ``nfev_jacobian`` (evaluations inside
+    them), ``steps``.
     """
     n = ref.n
     q = len(ref.quadrature_names) if ref.audit else 0
     inputs = Inputs(schedule, ref.inputs, [ref.g.inputs[i].nominal for i in ref.inputs])
     rhs = ref.rhs
     fun = lambda t, z: rhs(t, z[:n], inputs(t))  # noqa: E731
-    counter = {"jac": 0}
+    stats = {"nfev": 0, "njev": 0, "nfev_jacobian": 0, "steps": 0}
 
     def jac(t, z):
         u = inputs(t)
@@ -608,14 +622,14 @@ def run(ref, schedule, t_end, x0, rtol=1e-6, atol=1e-6, t_eval=None):
             x[j] = xj + h
             J[:, j] = (rhs(t, x, u) - f0) / h
             x[j] = xj
-        counter["jac"] += n + 1
+        stats["nfev_jacobian"] += n + 1
         return J
 
     atol_vec = atol * np.concatenate([np.ones(n), np.full(q, 1e3)])
     t_eval = np.asarray(t_eval if t_eval is not None else [t_end], dtype=float)
     stops = np.concatenate([[0.0], schedule.breakpoints(ref.inputs, 0.0, t_end), [t_end]])
     z = np.concatenate([np.asarray(x0, dtype=float), np.zeros(q)])
-    out, i, nfev = [], 0, 0
+    out, i = [], 0
     if t_eval[0] == 0.0:
         out.append(z[:n, None].copy())
         i = 1
@@ -623,6 +637,7 @@ def run(ref, schedule, t_end, x0, rtol=1e-6, atol=1e-6, t_eval=None):
         sol = BDF(fun, t0, z, t1, rtol=rtol, atol=atol_vec, jac=jac)
         while sol.status == "running":
             sol.step()
+            stats["steps"] += 1
             if sol.status == "failed":
                 raise ThermographError(f"the reference run failed at t = {sol.t:.3f} s")
             j = i
@@ -631,14 +646,15 @@ def run(ref, schedule, t_end, x0, rtol=1e-6, atol=1e-6, t_eval=None):
             if j > i:
                 out.append(np.atleast_2d(sol.dense_output()(t_eval[i:j])).reshape(n + q, -1)[:n])
                 i = j
-        nfev += sol.nfev
+        stats["nfev"] += sol.nfev
+        stats["njev"] += sol.njev
         z = sol.y
-    return np.concatenate(out, axis=1), nfev + counter["jac"]
+    return np.concatenate(out, axis=1), stats
 
 
-#: The states of the RHS check: cold start, mid-warm and fully warm, each at idle and at 2000 rev/min.
+#: The states of the RHS check: cold start, mid-warm and fully warm, each at idle, 2000 rev/min and stopped.
 CHECK_STATES = {"cold": 298.15, "mid-warm": 335.0, "fully warm": 370.0}
-CHECK_POINTS = {"idle": (750.0, 0.0), "2000 rev/min": (2000.0, 30.0)}
+CHECK_POINTS = {"idle": (750.0, 0.0), "2000 rev/min": (2000.0, 30.0), "stopped": (0.0, 0.0)}
 
 
 def _states(model):
@@ -657,6 +673,39 @@ def _states(model):
     return out
 
 
+def rhs_agreement(model, ref) -> dict:
+    """Largest relative difference of ``ref.rhs`` from ``model.rhs`` over the six check states.
+
+    Relative per component, with a floor of 1e-6 (K/s for temperatures, W for the
+    energy integrals) for components that vanish. Returns ``T`` and ``E`` (the
+    largest for temperatures and energy integrals), ``T_abs`` [K/s] and ``E_abs`` [W]
+    (the largest absolute differences), ``worst`` and ``worst_E`` (state, operating
+    point, component of the largest relative differences).
+    """
+    u0 = np.array(model.input_nominal, dtype=float)
+    out = {"T": 0.0, "E": 0.0, "T_abs": 0.0, "E_abs": 0.0, "worst": "", "worst_E": ""}
+    for sname, x in _states(model).items():
+        for pname, (N, tq) in CHECK_POINTS.items():
+            u = u0.copy()
+            u[model.inputs.index("N")], u[model.inputs.index("torque")] = N, tq
+            with np.errstate(all="ignore"):  # stopped: NumPy's correlations divide by the zero gallery pressure
+                d_tg = model.rhs(300.0, np.concatenate([x, np.zeros(model.q)]), u, model.switch_initial)
+                d_ref = np.asarray(ref.rhs(300.0, x, u))
+            k = len(d_ref)
+            diff = np.abs(d_tg[:k] - d_ref)
+            rel = diff / np.maximum(np.abs(d_tg[:k]), 1e-6)
+            out["T_abs"] = max(out["T_abs"], float(diff[: model.n].max()))
+            if rel[: model.n].max() >= out["T"]:
+                out["T"] = float(rel[: model.n].max())
+                out["worst"] = f"{sname}, {pname}, {model.states[int(rel[: model.n].argmax())]}"
+            if k > model.n:
+                out["E_abs"] = max(out["E_abs"], float(diff[model.n:].max()))
+                if rel[model.n:].max() >= out["E"]:
+                    out["E"] = float(rel[model.n:].max())
+                    out["worst_E"] = f"{sname}, {pname}, {model.quadrature_names[int(rel[model.n:].argmax())]}"
+    return out
+
+
 def _median_us(f, calls=200, rounds=15):
     """Median over ``rounds`` of the mean time of ``calls`` calls [us]."""
     per = []
@@ -668,7 +717,7 @@ def _median_us(f, calls=200, rounds=15):
     return 1e6 * float(np.median(per))
 
 
-def check(spec="fixed:2000:30:1500", rtol=1e-6, quiet=False, lambdified=False) -> dict:
+def check(spec="fixed:2000:30:1500", rtol=1e-6, quiet=False, lambdified=False, repeat=3) -> dict:
     """Thermograph against the reference: RHS at six states, temperatures over ``spec``, timings.
 
     Per-RHS times are medians of many calls at the same warm state in this process,
@@ -676,7 +725,8 @@ def check(spec="fixed:2000:30:1500", rtol=1e-6, quiet=False, lambdified=False) -
     reference with the same energy integrals (``audit``) and with the temperatures
     only. Per-cycle times: ``thermograph.simulate.run.simulate(..., start="cold",
     method="BDF")`` against :func:`run` of the reference with the energy integrals
-    (the same ODE system and tolerances) and without. ``lambdified`` uses the first
+    (the same ODE system and tolerances) and without, medians of ``repeat`` runs taken
+    in turn. Temperatures are compared at 10 s intervals. ``lambdified`` uses the first
     reference (``reference_lambdified.py``, temperatures only) instead.
     """
     from thermograph.compile import compile_graph
@@ -699,27 +749,12 @@ def check(spec="fixed:2000:30:1500", rtol=1e-6, quiet=False, lambdified=False) -
         raise ThermographError("the reference's states or energy integrals differ from thermograph's")
     sched = Schedule.from_cycle(get_cycle(spec))
     sched.signals["T_amb"] = 298.15
-    # right-hand sides at six states: relative difference per component, floor 1e-6 (K/s or W)
-    u0 = np.array(m.input_nominal, dtype=float)
-    dev_T, dev_E, worst = 0.0, 0.0, ""
-    for sname, x in _states(m).items():
-        for pname, (N, tq) in CHECK_POINTS.items():
-            u = u0.copy()
-            u[m.inputs.index("N")], u[m.inputs.index("torque")] = N, tq
-            z = np.concatenate([x, np.zeros(m.q)])
-            d_tg = m.rhs(300.0, z, u, m.switch_initial)
-            d_ref = ref.rhs(300.0, x, u)
-            k = len(d_ref)
-            rel = np.abs(d_tg[:k] - d_ref) / np.maximum(np.abs(d_tg[:k]), 1e-6)
-            if rel[: m.n].max() > dev_T:
-                dev_T, worst = float(rel[: m.n].max()), f"{sname}, {pname}, {m.states[int(rel[: m.n].argmax())]}"
-            if k > m.n:
-                dev_E = max(dev_E, float(rel[m.n:].max()))
+    agree = rhs_agreement(m, ref)
     # per-RHS timings at one warm state, interleaved so that both see the same load
+    load0 = os.getloadavg()
     x = _states(m)["mid-warm"]
     u = sched.matrix(m.inputs, m.input_nominal, 300.0)
     z, ul, s0 = np.concatenate([x, np.zeros(m.q)]), u.tolist(), m.switch_initial
-    tg_us = ref_us = reft_us = np.inf
     times = {"tg": [], "ref": [], "reft": []}
     calls = 20 if lambdified else 200
     for _ in range(5):
@@ -730,32 +765,42 @@ def check(spec="fixed:2000:30:1500", rtol=1e-6, quiet=False, lambdified=False) -
     # whole cycles from cold, the same BDF and tolerances
     t_end = float(sched.duration)
     t_eval = np.arange(0.0, t_end + 0.5, 10.0)
-    load0 = os.getloadavg()
-    t = time.perf_counter()
-    r = simulate(m, sched, t_end, start="cold", method="BDF", rtol=rtol, atol=rtol, t_eval=t_eval)
-    tg_cycle = time.perf_counter() - t
     x0 = np.full(m.n, 298.15)
-    t = time.perf_counter()
-    Tref, nfev_ref = run(ref, sched, t_end, x0, rtol=rtol, atol=rtol, t_eval=t_eval)
-    ref_cycle = time.perf_counter() - t
-    if lambdified:
-        Tref_t, nfev_t, reft_cycle = Tref, nfev_ref, ref_cycle
-    else:
+    walls = {"tg": [], "ref": [], "reft": []}
+    for _ in range(max(1, repeat)):
         t = time.perf_counter()
-        Tref_t, nfev_t = run(ref_t, sched, t_end, x0, rtol=rtol, atol=rtol, t_eval=t_eval)
-        reft_cycle = time.perf_counter() - t
+        r = simulate(m, sched, t_end, start="cold", method="BDF", rtol=rtol, atol=rtol, t_eval=t_eval)
+        walls["tg"].append(time.perf_counter() - t)
+        t = time.perf_counter()
+        Tref, st_ref = run(ref, sched, t_end, x0, rtol=rtol, atol=rtol, t_eval=t_eval)
+        walls["ref"].append(time.perf_counter() - t)
+        if lambdified:
+            Tref_t, st_t = Tref, st_ref
+            walls["reft"].append(walls["ref"][-1])
+            continue
+        t = time.perf_counter()
+        Tref_t, st_t = run(ref_t, sched, t_end, x0, rtol=rtol, atol=rtol, t_eval=t_eval)
+        walls["reft"].append(time.perf_counter() - t)
+    tg_cycle, ref_cycle, reft_cycle = (float(np.median(walls[k])) for k in ("tg", "ref", "reft"))
     load1 = os.getloadavg()
-    out = {"cycle": spec, "rhs_rel_dev": max(dev_T, dev_E), "rhs_rel_dev_T": dev_T, "rhs_rel_dev_E": dev_E,
-           "rhs_worst": worst, "max_dT_K": float(np.max(np.abs(Tref - r.T))),
+    out = {"cycle": spec, "reference": "lambdified" if lambdified else "hand-written",
+           "rhs_rel_dev": max(agree["T"], agree["E"]), "rhs_rel_dev_T": agree["T"], "rhs_rel_dev_E": agree["E"],
+           "rhs_worst": agree["worst"], "rhs_worst_E": agree["worst_E"], "rhs_abs_dev_T": agree["T_abs"],
+           "rhs_abs_dev_E": agree["E_abs"],
+           "max_dT_K": float(np.max(np.abs(Tref - r.T))),
            "max_dT_K_temperatures_only": float(np.max(np.abs(Tref_t - r.T))),
            "rhs_us_thermograph": tg_us, "rhs_us_reference": ref_us, "rhs_us_reference_temperatures_only": reft_us,
            "rhs_ratio": tg_us / ref_us, "rhs_ratio_temperatures_only": tg_us / reft_us,
            "cycle_s_thermograph": tg_cycle, "cycle_s_reference": ref_cycle,
            "cycle_s_reference_temperatures_only": reft_cycle, "cycle_ratio": tg_cycle / ref_cycle,
-           "cycle_ratio_temperatures_only": tg_cycle / reft_cycle, "nfev_thermograph": r.stats.nfev,
-           "nfev_reference": int(nfev_ref), "nfev_reference_temperatures_only": int(nfev_t),
-           "reference_setup_s": setup, "reference": "lambdified" if lambdified else "hand-written",
-           "load_before": [round(v, 2) for v in load0], "load_after": [round(v, 2) for v in load1]}
+           "cycle_ratio_temperatures_only": tg_cycle / reft_cycle,
+           "nfev_thermograph": int(r.stats.nfev), "njev_thermograph": int(r.stats.njev),
+           "nfev_reference": int(st_ref["nfev"]), "njev_reference": int(st_ref["njev"]),
+           "nfev_reference_jacobians": int(st_ref["nfev_jacobian"]), "steps_reference": int(st_ref["steps"]),
+           "nfev_reference_temperatures_only": int(st_t["nfev"]),
+           "njev_reference_temperatures_only": int(st_t["njev"]),
+           "reference_setup_s": setup, "load_before": [round(v, 2) for v in load0],
+           "load_after": [round(v, 2) for v in load1]}
     if not quiet:
         print("  ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in out.items()))
     return out
