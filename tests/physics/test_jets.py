@@ -18,10 +18,12 @@ Conventions used for them (see also the module docstrings):
 What the share statements imply (test_thesis_share_statements_imply_*): with the structure
 of Eq. 5.2-5.10 -- jet flow J(T) independent of speed, main-bearing hydrodynamic flow
 proportional to speed and independent of viscosity (Eq. 5.2, eps fixed at 0.8), pressure
-flows P(T) independent of speed -- the four shares fix J(90 degC)/J(30 degC) = 2.7-3.6
-whatever the bearing geometry, big-end sizes or clearance. Lichtarowicz's C_d (l/d 25)
-gives that ratio only for Re_h(fully warm) = 1000-1900, i.e. the thesis's "region of
-2000": the statements agree with each other. Table 5.2 (d_o 2 mm), 4 bar and the Ford
+flows P(T) independent of speed -- the four shares fix J(fully warm)/J(30 degC) = 2.7-3.6
+(depending on the speeds read for the ends of the 76-83 % band) whatever the bearing
+geometry, big-end sizes or clearance. Lichtarowicz's C_d (l/d 25) gives that ratio only for
+Re_h(90 degC) = 1000-1900, i.e. the thesis's "region of 2000": the statements agree with
+each other. At that Re_h the Table 5.2 jets would also need the mains' hydrodynamic flow at
+0.43-0.69 of Eq. 5.2 with Table 5.1. Table 5.2 (d_o 2 mm), 4 bar and the Ford
 913c Vogel viscosity give Re_h 5443 and a ratio of 1.84, and no reading of the text closes
 the factor ~3 in d_o sqrt(2 dP/rho)/nu (tried: d_o 1.4 mm, the nozzle outlet of Sec. 5.8,
 3810; jet velocity instead of the ideal one, which the text rules out, 3230; Walther
@@ -253,7 +255,9 @@ def test_thesis_share_statements_imply_reynolds_of_order_2000(n_lo, n_hi):
     v_ratio = math.sqrt(rho_c / rho_w)
 
     def jet_ratio_at(Re):
-        return float(jets.discharge_coefficient(Re, 25.0) / jets.discharge_coefficient(Re / re_ratio, 25.0)) * v_ratio
+        cd_warm = jets.discharge_coefficient(Re, 25.0)
+        cd_cold = jets.discharge_coefficient(Re / re_ratio, 25.0)
+        return float(cd_warm / cd_cold) * v_ratio
 
     re_implied = brentq(lambda Re: jet_ratio_at(Re) - j_ratio, 200.0, 2e4)
     # Measured: 1040 / 1258 / 1540 / 1919 -- "in the region of 2000" -- while our Re_h,
