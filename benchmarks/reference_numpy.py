@@ -2,6 +2,7 @@
 
     python benchmarks/reference_numpy.py [anedc fixed:2000:30:1500]   # checks against thermograph, prints timings
     python benchmarks/reference_numpy.py --lambdified anedc           # the first (lambdified) reference instead
+    python benchmarks/reference_numpy.py --tight anedc                # also both at rtol 1e-9: the solver's error
 
 What an engineer writes by hand for speed, independently of ``thermograph.compile``:
 
@@ -15,7 +16,7 @@ What an engineer writes by hand for speed, independently of ``thermograph.compil
   integrals of thermograph's audit when ``audit=True``;
 - the non-linear terms as plain ``math`` on floats in one function: oil viscosity
   (Vogel, Eq. 4.12), the gallery pressure and the bearing, big-end, jet and head
-  flows (Eq. 5.2-5.10), the oil streams in flow order (Eq. 3.17-3.19, closed forms),
+  flows (Eq. 5.2-5.10), the oil streams in flow order (Eq. 3.17-3.20, closed forms),
   the bearing film by Newton's method with its analytic slope (Eq. 5.16-5.17), the
   effectiveness-NTU cooler (Eq. 5.15), the jet coefficient (Eq. 5.11-5.12), the
   coolant properties, Dittus-Boelter and Chen's nucleate boiling (Eq. 3.11-3.16),
@@ -355,6 +356,8 @@ class Reference:
             mu_g = mu0 * (T_ga / Tg0) ** 1.5 * (Tg0 + S_mu) / (T_ga + S_mu)
             k_g = k0 * (T_ga / Tg0) ** 1.5 * (Tg0 + S_k) / (T_ga + S_k)
             out = (T_ga, 4.0 / (math.pi * B * mu_g), C1 * A_cyl * k_g / B * srf, C1 * C2 * A_port * k_g / B * srf)
+            if len(gas_cache) > 64:  # an ambient that varies along the schedule: keep the cache small
+                gas_cache.clear()
             gas_cache[T_amb] = out
             return out
 
@@ -363,7 +366,11 @@ class Reference:
         exp, sqrt, tanh, log10, atan = math.exp, math.sqrt, math.tanh, math.log10, math.atan
 
         def rhs(t, x, u):
-            """dT/dt [K/s] (and the energy integrals' powers [W] with audit) at temperatures ``x`` [K], inputs ``u``."""
+            """dT/dt [K/s] (and the energy integrals' powers [W] with audit) at one state.
+
+            ``x``: the 30 temperatures [K]; ``u``: N [rev/min], torque [N m], T_amb [K],
+            P_oil_heater [W] (a list, or an array).
+            """
             x = np.asarray(x, dtype=float)
             T = x.tolist()
             N, torque, T_amb, P_heater = u if type(u) is list else np.asarray(u, dtype=float).tolist()
@@ -652,29 +659,34 @@ def run(ref, schedule, t_end, x0, rtol=1e-6, atol=1e-6, t_eval=None):
     return np.concatenate(out, axis=1), stats
 
 
-#: The states of the RHS check: cold start, mid-warm and fully warm, each at idle, 2000 rev/min and stopped.
-CHECK_STATES = {"cold": 298.15, "mid-warm": 335.0, "fully warm": 370.0}
-CHECK_POINTS = {"idle": (750.0, 0.0), "2000 rev/min": (2000.0, 30.0), "stopped": (0.0, 0.0)}
+#: The states of the RHS check [K]: node temperature (spread +-7.5 K when warm), coolant, hot walls.
+#: Cold start; mid-warm (thermostat shut); fully warm (thermostat opening, 363-373 K in the workbook, and three
+#: walls above the coolant's saturation, 392.3 K, so that Chen's boiling term is active); hot (radiator fully open).
+CHECK_STATES = {"cold": (298.15, 298.15, None), "mid-warm": (335.0, 333.0, None),
+                "fully warm": (370.0, 368.0, 405.0), "hot": (390.0, 380.0, 415.0)}
+#: Operating points of the RHS check: speed [rev/min] and torque [N m] (overrun: negative torque, BMEP clipped).
+CHECK_POINTS = {"idle": (750.0, 0.0), "2000 rev/min": (2000.0, 30.0), "overrun": (1500.0, -20.0),
+                "stopped": (0.0, 0.0)}
 
 
 def _states(model):
-    """Temperature vectors [K] of the RHS check: uniform cold, and uneven warm-ups (a seeded spread of +-15 K,
-    hot walls around the liners and head above coolant saturation for the fully warm one)."""
+    """Temperature vectors [K] of the RHS check (seeded, so every run checks the same states)."""
     rng = np.random.default_rng(8)
     out = {}
-    for name, T in CHECK_STATES.items():
+    for name, (T, T_cool, T_wall) in CHECK_STATES.items():
         x = np.full(model.n, T)
         if name != "cold":
             x = x + 15.0 * (rng.random(model.n) - 0.5)
-        if name == "fully warm":  # Chen's boiling term is active above T_sat (392.3 K in the workbook)
+        x[model.states.index("coolant")] = T_cool
+        if T_wall is not None:
             for w in ("liner_top", "head_deck", "head_exhaust"):
-                x[model.states.index(w)] = 405.0
+                x[model.states.index(w)] = T_wall
         out[name] = x
     return out
 
 
 def rhs_agreement(model, ref) -> dict:
-    """Largest relative difference of ``ref.rhs`` from ``model.rhs`` over the six check states.
+    """Largest relative difference of ``ref.rhs`` from ``model.rhs`` over the check states and points.
 
     Relative per component, with a floor of 1e-6 (K/s for temperatures, W for the
     energy integrals) for components that vanish. Returns ``T`` and ``E`` (the
@@ -717,7 +729,7 @@ def _median_us(f, calls=200, rounds=15):
     return 1e6 * float(np.median(per))
 
 
-def check(spec="fixed:2000:30:1500", rtol=1e-6, quiet=False, lambdified=False, repeat=3) -> dict:
+def check(spec="fixed:2000:30:1500", rtol=1e-6, quiet=False, lambdified=False, repeat=3, tight=False) -> dict:
     """Thermograph against the reference: RHS at six states, temperatures over ``spec``, timings.
 
     Per-RHS times are medians of many calls at the same warm state in this process,
@@ -727,7 +739,9 @@ def check(spec="fixed:2000:30:1500", rtol=1e-6, quiet=False, lambdified=False, r
     method="BDF")`` against :func:`run` of the reference with the energy integrals
     (the same ODE system and tolerances) and without, medians of ``repeat`` runs taken
     in turn. Temperatures are compared at 10 s intervals. ``lambdified`` uses the first
-    reference (``reference_lambdified.py``, temperatures only) instead.
+    reference (``reference_lambdified.py``, temperatures only) instead. ``tight`` also
+    runs both at rtol = atol = 1e-9 (K): their difference there, and how far each
+    ``rtol`` run is from thermograph's tight one (the solver's own error).
     """
     from thermograph.compile import compile_graph
     from thermograph.engine.cycles import get_cycle
@@ -783,8 +797,15 @@ def check(spec="fixed:2000:30:1500", rtol=1e-6, quiet=False, lambdified=False, r
         walls["reft"].append(time.perf_counter() - t)
     tg_cycle, ref_cycle, reft_cycle = (float(np.median(walls[k])) for k in ("tg", "ref", "reft"))
     load1 = os.getloadavg()
+    extra = {}
+    if tight:
+        r9 = simulate(m, sched, t_end, start="cold", method="BDF", rtol=1e-9, atol=1e-9, t_eval=t_eval)
+        T9, _ = run(ref, sched, t_end, x0, rtol=1e-9, atol=1e-9, t_eval=t_eval)
+        extra = {"max_dT_K_tight": float(np.max(np.abs(T9 - r9.T))),
+                 "error_K_thermograph": float(np.max(np.abs(r.T - r9.T))),
+                 "error_K_reference": float(np.max(np.abs(Tref - r9.T)))}
     out = {"cycle": spec, "reference": "lambdified" if lambdified else "hand-written",
-           "rhs_rel_dev": max(agree["T"], agree["E"]), "rhs_rel_dev_T": agree["T"], "rhs_rel_dev_E": agree["E"],
+           "rhs_rel_dev": agree["T"], "rhs_rel_dev_E": agree["E"],
            "rhs_worst": agree["worst"], "rhs_worst_E": agree["worst_E"], "rhs_abs_dev_T": agree["T_abs"],
            "rhs_abs_dev_E": agree["E_abs"],
            "max_dT_K": float(np.max(np.abs(Tref - r.T))),
@@ -800,7 +821,7 @@ def check(spec="fixed:2000:30:1500", rtol=1e-6, quiet=False, lambdified=False, r
            "nfev_reference_temperatures_only": int(st_t["nfev"]),
            "njev_reference_temperatures_only": int(st_t["njev"]),
            "reference_setup_s": setup, "load_before": [round(v, 2) for v in load0],
-           "load_after": [round(v, 2) for v in load1]}
+           "load_after": [round(v, 2) for v in load1], **extra}
     if not quiet:
         print("  ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in out.items()))
     return out
@@ -808,6 +829,6 @@ def check(spec="fixed:2000:30:1500", rtol=1e-6, quiet=False, lambdified=False, r
 
 if __name__ == "__main__":
     args = sys.argv[1:]
-    lam = "--lambdified" in args
-    for spec in ([a for a in args if a != "--lambdified"] or ["fixed:2000:30:1500", "anedc"]):
-        check(spec, lambdified=lam)
+    flags = {a for a in args if a.startswith("--")}
+    for spec in ([a for a in args if not a.startswith("--")] or ["fixed:2000:30:1500", "anedc"]):
+        check(spec, lambdified="--lambdified" in flags, tight="--tight" in flags)
