@@ -2,7 +2,7 @@
 
 Symbols are replaced by vector entries (states ``x_i``, algebraic temperatures
 ``y_k``, parameters ``p_j``, inputs ``u_k``, switches ``s_l``, time ``t``), common
-subexpressions are eliminated per block, and every function works element-wise,
+subexpressions are eliminated per block (see ``_Writer.block``), and every function works element-wise,
 so the same code evaluates one state vector ``(n,)`` or a block of them
 ``(n, B)`` (batches of variants, or all output times at once).
 
@@ -19,9 +19,10 @@ from sympy.printing.numpy import NumPyPrinter
 from sympy.printing.pycode import PythonCodePrinter
 
 from thermograph.compile.equations import SymbolicSystem
+from thermograph.compile.subexpressions import Block
 
 #: Bump when the generated code changes shape: it invalidates cached models.
-CODEGEN_VERSION = 8
+CODEGEN_VERSION = 9
 
 NEWTON_MAX_ITER = 50
 NEWTON_TOL = 1e-9        # K
@@ -32,7 +33,7 @@ _INTERNAL = re.compile(r"^(c\d+_\d+|k_\d+|[xypus]_\d+|t)$")
 
 
 def _print_symbol(printer, expr):
-    """Model symbols print as their code names (no user text reaches the code); internal temporaries as is."""
+    """Model symbols print as their code names (no user text reaches the code); internal ones as is."""
     name = printer.code_names.get(expr)
     if name is None:
         if not (_INTERNAL.match(expr.name) and expr.is_real is None):  # ours carry no assumptions, model ones are real
@@ -41,10 +42,32 @@ def _print_symbol(printer, expr):
     return name
 
 
-class _Printer(NumPyPrinter):
-    """NumPy printer whose Min/Max broadcast scalars against arrays."""
+class _Named:
+    """Printer mixin: a subexpression equal to an assigned temporary prints as its name (see subexpressions)."""
 
     code_names: dict = {}
+    named: dict = {}
+
+    def _print(self, expr, **kwargs):
+        name = self.named.get(expr) if isinstance(expr, sp.Basic) else None
+        return name if name is not None else super()._print(expr, **kwargs)
+
+    def parenthesize(self, item, level, strict=False):
+        name = self.named.get(item) if isinstance(item, sp.Basic) else None
+        return name if name is not None else super().parenthesize(item, level, strict)
+
+    def statement(self, expr) -> str:
+        """The code of one expression (what ``doprint`` gives, without its whole-tree ``re`` rewrite walk)."""
+        self._not_supported = set()
+        self._number_symbols = set()
+        text = self._print(expr)
+        if self._number_symbols:  # never with inline=True; keep doprint's declarations if it happens
+            return self.doprint(expr)
+        return text
+
+
+class _Printer(_Named, NumPyPrinter):
+    """NumPy printer whose Min/Max broadcast scalars against arrays."""
 
     def _print_Symbol(self, expr):
         return _print_symbol(self, expr)
@@ -66,15 +89,13 @@ class _Printer(NumPyPrinter):
         return f"numpy.heaviside({self._print(expr.args[0])}, 0.5)"
 
 
-class _ScalarPrinter(PythonCodePrinter):
+class _ScalarPrinter(_Named, PythonCodePrinter):
     """Plain-Python printer (``math`` on floats) for the one-state-vector fast path.
 
     A NumPy ufunc on a NumPy scalar costs about a microsecond; the same call of
     ``math`` on a Python float costs a tenth of that, and the right-hand side is
     evaluated thousands of times per cycle on one state vector.
     """
-
-    code_names: dict = {}
 
     def _print_Heaviside(self, expr):
         return f"_heaviside({self._print(expr.args[0])})"
@@ -113,21 +134,26 @@ class Names:
 
 
 class _Cse:
-    """Common-subexpression results shared by the writers of one model (NumPy and plain-Python code
+    """Common-subexpression blocks shared by the writers of one model (NumPy and plain-Python code
     print the same blocks), with one counter so that every block's temporaries have their own names."""
 
     def __init__(self):
-        self.done: dict[tuple, tuple] = {}
+        self.done: dict[tuple, Block] = {}
         self.counter = 0
 
-    def __call__(self, exprs):
-        key = tuple(exprs)
+    def __call__(self, exprs, thorough: bool = False) -> Block:
+        key = (tuple(exprs), thorough)
         hit = self.done.get(key)
         if hit is None:
             tag = f"c{self.counter}_"
+            if thorough:
+                # no "basic" optimizations: their factor_terms pass took most of the cold compile for little gain
+                reps, reduced = sp.cse(list(exprs), symbols=sp.numbered_symbols(tag))
+                hit = Block.of(reps, reduced)
+            else:
+                hit = Block(exprs, tag)
+            self.done[key] = hit
             self.counter += 1
-            # no "basic" optimizations: their factor_terms pass took most of the cold compile for little gain
-            hit = self.done[key] = sp.cse(list(exprs), symbols=sp.numbered_symbols(tag))
         return hit
 
 
@@ -138,22 +164,49 @@ class _Writer:
         self.printer = _ScalarPrinter(settings) if scalar else _Printer(settings)
         self.printer.code_names = names.code
         self.cse = cse or _Cse()
+        self._rendered: dict[int, tuple[Block, list[str]]] = {}
 
     def emit(self, line: str, indent: int = 1):
         self.lines.append("    " * indent + line)
 
     def code(self, expr) -> str:
-        return self.printer.doprint(expr)
+        return self.printer.statement(expr)
 
-    def block(self, targets: list[str], exprs: list[sp.Expr], indent: int = 1):
-        """Assign ``targets[i] = exprs[i]`` with common subexpressions pulled out."""
+    def _render(self, blk: Block) -> list[str]:
+        """Code of the temporaries, then of the expressions; each sees only the names assigned before it."""
+        # algebraic() and rhs() print the same blocks: render each once per writer
+        hit = self._rendered.get(id(blk))
+        if hit is None:
+            pr, out = self.printer, []
+            pr.named = {}
+            try:
+                for name, e in blk.temps:
+                    out.append(pr.statement(e))
+                    if blk.by_equality:
+                        pr.named[e] = name
+                out.extend(pr.statement(e) for e in blk.exprs)
+            finally:
+                pr.named = {}
+            hit = self._rendered[id(blk)] = (blk, out)
+        return hit[1]
+
+    def block(self, targets: list[str], exprs: list[sp.Expr], indent: int = 1, thorough: bool = False):
+        """Assign ``targets[i] = exprs[i]`` with common subexpressions pulled out.
+
+        ``thorough``: by sympy's ``cse``, which also shares common factors of products and
+        sums (its ``opt_cse`` pass): used for what the solver evaluates (parameters, constants,
+        right-hand side, Jacobian), whose code is as before. Otherwise (observables, events,
+        initial values) shared subexpressions are found without rebuilding the expressions
+        (:mod:`thermograph.compile.subexpressions`), at a fraction of the cost.
+        """
         if not exprs:
             return
-        reps, reduced = self.cse(exprs)
-        for sym, e in reps:
-            self.emit(f"{sym} = {self.code(e)}", indent)
-        for tgt, e in zip(targets, reduced):
-            self.emit(f"{tgt} = {self.code(e)}", indent)
+        blk = self.cse(exprs, thorough)
+        code = self._render(blk)
+        for (name, _), text in zip(blk.temps, code):
+            self.emit(f"{name} = {text}", indent)
+        for tgt, text in zip(targets, code[len(blk.temps):]):
+            self.emit(f"{tgt} = {text}", indent)
 
     def unpack(self, prefix: str, vec: str, n: int, indent: int = 1):
         if n == 1:
@@ -178,13 +231,18 @@ def _stack(w: _Writer, name: str, values: list[str], indent: int = 1):
 
 
 class _Hoist:
-    """Collects the largest subexpressions that depend on parameters only, as symbols ``k_i``."""
+    """Replaces the largest subexpressions that depend on parameters only by symbols ``k_i``.
+
+    Every subtree is rewritten once per model (memoised), so a link's heat flow that sits in
+    two balances and an energy integral is rebuilt once, not three times.
+    """
 
     def __init__(self, params: set):
         self.params = params
         self.table: dict[sp.Expr, sp.Symbol] = {}
         self.order: list[tuple[sp.Symbol, sp.Expr]] = []
         self._memo: dict[sp.Basic, int] = {}
+        self._done: dict[sp.Basic, sp.Basic] = {}
 
     def _kind(self, e) -> int:
         """0: no symbols, 1: parameters only, 2: depends on something else."""
@@ -199,26 +257,27 @@ class _Hoist:
             self._memo[e] = r
         return r
 
-    def _collect(self, e, found):
-        if e.is_Atom:
-            return
-        kind = self._kind(e)
+    def _replace(self, e):
+        """``e`` with its maximal parameter-only subexpressions replaced (numbered in first-seen order)."""
+        out = self._done.get(e)
+        if out is not None:
+            return out
+        kind = 0 if e.is_Atom else self._kind(e)
         if kind == 1 and isinstance(e, sp.Expr):
-            sym = self.table.get(e)
-            if sym is None:
-                sym = sp.Symbol(f"k_{len(self.order)}")
-                self.table[e] = sym
-                self.order.append((sym, e))
-            found[e] = sym
+            out = self.table.get(e)
+            if out is None:
+                out = self.table[e] = sp.Symbol(f"k_{len(self.order)}")
+                self.order.append((out, e))
         elif kind:
-            for a in e.args:
-                self._collect(a, found)
+            args = [self._replace(a) for a in e.args]
+            out = e.func(*args) if any(a is not b for a, b in zip(args, e.args)) else e
+        else:
+            out = e
+        self._done[e] = out
+        return out
 
     def __call__(self, expr):
-        expr = sp.sympify(expr)
-        found: dict = {}
-        self._collect(expr, found)
-        return expr.xreplace(found) if found else expr
+        return self._replace(sp.sympify(expr))
 
 
 def _rhs_plan(system: SymbolicSystem, names: Names, hoist: _Hoist):
@@ -239,13 +298,13 @@ def _rhs_plan(system: SymbolicSystem, names: Names, hoist: _Hoist):
 def _rhs_body(w: _Writer, alg, ders, scalar: bool):
     """Algebraic nodes in solve order (closed form or Newton), then the derivatives into ``_out``."""
     for k, first, newton in alg:
-        w.block([f"y_{k}"], [first])
+        w.block([f"y_{k}"], [first], thorough=True)
         if newton is None:
             continue
         if not scalar:
             w.emit(f"y_{k} = y_{k} + numpy.zeros(_shape)")
         w.emit(f"for _it in range({NEWTON_MAX_ITER}):")
-        w.block(["_r", "_dr"], list(newton), indent=2)
+        w.block(["_r", "_dr"], list(newton), indent=2, thorough=True)
         if scalar:
             w.emit("_step = min(%r, max(-%r, _r / _dr)) if _r == _r and _dr == _dr else _r / _dr"
                    % (NEWTON_MAX_STEP, NEWTON_MAX_STEP), 2)
@@ -261,7 +320,7 @@ def _rhs_body(w: _Writer, alg, ders, scalar: bool):
     if not ders:
         return
     targets = [f"_d{i}" for i in range(len(ders))]
-    w.block(targets, ders)
+    w.block(targets, ders, thorough=True)
     if scalar:
         w.emit("_out = [" + ", ".join(targets) + "]")
     else:
@@ -324,7 +383,7 @@ def generate(system: SymbolicSystem, params: list[str], derived: dict[str, sp.Ex
     w.unpack("p", "p", names.n_p)
     index = {name: j for j, name in enumerate(params)}
     for name, expr in derived.items():
-        w.block([f"p_{index[name]}"], [names(expr)])
+        w.block([f"p_{index[name]}"], [names(expr)], thorough=True)
         w.emit(f"p[{index[name]}] = p_{index[name]}")
     w.emit("return p")
     w.emit("", 0)
@@ -337,7 +396,7 @@ def generate(system: SymbolicSystem, params: list[str], derived: dict[str, sp.Ex
     w.emit("_shape = numpy.shape(p[0]) if len(p) else ()")
     w.unpack("p", "p", names.n_p)
     targets = [str(sym) for sym, _ in hoist.order]
-    w.block(targets, [e for _, e in hoist.order])
+    w.block(targets, [e for _, e in hoist.order], thorough=True)
     w.emit("return [" + ", ".join(targets) + "]")
     w.emit("", 0)
 
@@ -376,7 +435,7 @@ def generate(system: SymbolicSystem, params: list[str], derived: dict[str, sp.Ex
     w.emit("_shape = _shape_of(t, x)")
     _header(w, names, with_y=True)
     targets = [f"_j{i}" for i in range(len(entries))] if analytic_jacobian else []
-    w.block(targets, [e for *_, e in entries] if analytic_jacobian else [])
+    w.block(targets, [e for *_, e in entries] if analytic_jacobian else [], thorough=True)
     _stack(w, "_out", targets)
     w.emit("return _out")
     w.emit("", 0)

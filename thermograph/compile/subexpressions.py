@@ -1,0 +1,81 @@
+"""Common subexpressions of a block of expressions, found on the expression DAG without rebuilding it.
+
+sympy's ``cse`` returns the expressions rewritten over new symbols: every node above a
+shared subexpression is constructed again (``Add``/``Mul`` flattening, assumption
+queries, ``Max`` re-simplification), and its ``opt_cse`` pass builds negated copies of
+sums and products. Here nothing is rebuilt: a subexpression that occurs more than once
+gets a name, and the printer writes that name wherever it meets an equal subexpression
+already assigned (``codegen._Named``). Equal subexpressions have equal values, so the
+code computes the same numbers; only the rounding of a sum or product may differ from
+sympy's rewritten form, and products that merely share some factors are not shared.
+The code generator uses it for the blocks the solver does not evaluate (observables,
+events, initial values): on VIPER it is ~10x cheaper than ``sympy.cse`` there.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+
+class Block:
+    """Shared subexpressions of ``exprs``: ``temps`` in evaluation order as (name, expr) pairs.
+
+    A temporary's children come before it, so each definition uses only names
+    assigned earlier.
+    """
+
+    #: the printer writes a temporary's name for every equal subexpression (False: the names sit in ``exprs``)
+    by_equality = True
+
+    def __init__(self, exprs, prefix: str):
+        self.exprs = list(exprs)
+        repeated = _repeated(self.exprs)
+        self.temps: list[tuple[str, sp.Expr]] = []
+        done: set = set()
+        for e in self.exprs:
+            for sub in _postorder(e, done):
+                if sub in repeated:
+                    self.temps.append((f"{prefix}{len(self.temps)}", sub))
+
+    @classmethod
+    def of(cls, reps, reduced) -> "Block":
+        """The block of a ``sympy.cse`` result (temporaries as symbols inside the reduced expressions)."""
+        blk = cls.__new__(cls)
+        blk.exprs = list(reduced)
+        blk.temps = [(str(sym), e) for sym, e in reps]
+        blk.by_equality = False
+        return blk
+
+
+def _shareable(e) -> bool:
+    # a sum, product, power or function value; not a condition pair, tuple or relational
+    return isinstance(e, sp.Expr) and not e.is_Atom
+
+
+def _repeated(exprs) -> set:
+    """Subexpressions met more than once (below a repeated one, occurrences are not counted again)."""
+    seen: set = set()
+    repeated: set = set()
+    stack = list(reversed(exprs))
+    while stack:
+        e = stack.pop()
+        if e.is_Atom:
+            continue
+        if e in seen:
+            if _shareable(e):
+                repeated.add(e)
+                continue
+            # a repeated condition pair or relational is not a value: share what is inside it instead
+        seen.add(e)
+        stack.extend(reversed(e.args))
+    return repeated
+
+
+def _postorder(e, done: set):
+    """Non-atomic subexpressions of ``e`` not yet in ``done``, children before parents."""
+    if e.is_Atom or e in done:
+        return
+    done.add(e)
+    for a in e.args:
+        yield from _postorder(a, done)
+    yield e
