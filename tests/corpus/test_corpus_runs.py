@@ -58,8 +58,8 @@ def test_a_diverging_model_stops_naming_the_runaway_node_and_keeps_results(tmp_p
     out = tmp_path / "out"
     code, err = run_cli(["run", str(workbook(tmp_path, cell("Sources", 2, 1, "=1E-4*T_m1^3"))), "--out", str(out),
                          *RUN], capsys)
-    assert_user_error(code, err, r"^t = \d+\.\d{3} s: the solver stopped \(Required step size is less than spacing "
-                                 r"between numbers\.\): the model diverges or is too stiff; the nodes changing "
+    assert_user_error(code, err, r"^t = \d+\.\d{3} s: the solver stopped \(step size [\d.e+-]+ s too small at "
+                                 r"t = [\d.e+]+ s\): the model diverges or is too stiff; the nodes changing "
                                  r"fastest at t = \d+\.\d{3} s are m1 [\d.e+]+ degC \([\d.e+]+ K/s\), m2 ")
     rows = (out / "timeseries.csv").read_text().splitlines()
     assert rows[0].startswith("time_s,") and len(rows) > 10

@@ -20,8 +20,8 @@ def _cooling():
     return g
 
 
-@pytest.mark.parametrize("method", ["Radau", "LSODA"])
-def test_methods_agree_with_bdf(method):
+@pytest.mark.parametrize("method", ["BDF", "Radau", "LSODA"])
+def test_scipy_methods_agree_with_the_default_stepper(method):
     m = compile_graph(_cooling())
     ref = simulate(m, None, 500.0, start={"mass": 373.15, "lid": 293.15}, rtol=1e-9, atol=1e-9)
     other = simulate(m, None, 500.0, start={"mass": 373.15, "lid": 293.15}, method=method, rtol=1e-9, atol=1e-9)

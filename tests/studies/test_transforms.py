@@ -146,8 +146,10 @@ def test_study_engine_at_its_neutral_knobs_is_the_engine_as_built():
         assert np.allclose(d0, d1, rtol=1e-12, atol=1e-12)
     sched = Schedule.from_cycle(get_cycle("fixed:2500:50:300"))
     sched.signals["T_amb"] = 298.15
-    a, b = simulate(m0, sched, start="cold"), simulate(m1, sched, start="cold")
-    for node in g.nodes:  # and so do whole runs, to the solver's tolerance
+    # and so do whole runs: the two models carry different energy integrals, so the step-size control takes
+    # other steps; at 1e-8 both runs are within ~1e-6 K of the exact solution and must agree to 1e-4 K
+    a, b = (simulate(m, sched, start="cold", rtol=1e-8, atol=1e-8) for m in (m0, m1))
+    for node in g.nodes:
         assert np.allclose(a.temperature(node), b.temperature(node), rtol=0, atol=1e-4), node
 
 

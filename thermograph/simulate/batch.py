@@ -1,23 +1,23 @@
 """Many parameter variants of one compiled model integrated together, as one system.
 
 All variants are columns of one state matrix ``(n + q, B)``: one evaluation of the
-generated (element-wise) right-hand side serves every variant, and scipy's BDF
-method -- the same method as :func:`thermograph.simulate.simulate` -- steps the
-stacked system. Its Jacobian is block diagonal (variants do not interact), so
-the linear algebra is done per block: every Newton matrix ``I - c J`` is
-inverted as a stack of ``B`` small ``n x n`` blocks (``numpy.linalg.inv`` on a
-``(B, n, n)`` array), and the energy integrals, which do not feed back, are
-eliminated from it in closed form::
+generated (element-wise) right-hand side serves every variant, and the Rosenbrock-W
+stepper of :func:`thermograph.simulate.simulate`
+(:mod:`thermograph.simulate.rosenbrock`, same tolerances, same knots of the inputs)
+steps the stacked system. Its Jacobian is block diagonal (variants do not
+interact), so the linear algebra is done per block: every iteration matrix
+``I - gamma h J`` is inverted as a stack of ``B`` small ``n x n`` blocks
+(``numpy.linalg.inv`` on a ``(B, n, n)`` array), and the energy integrals, which do
+not feed back, are eliminated from it in closed form::
 
-    [I - c Jxx   0] [dx]   [bx]          dx = (I - c Jxx)^-1 bx
-    [ -c Jqx     I] [dq] = [bq]    ->    dq = bq + c Jqx dx
+    [I - c Jxx   0] [kx]   [rx]          kx = (I - c Jxx)^-1 rx
+    [ -c Jqx     I] [kq] = [rq]    ->    kq = rq + c Jqx kx
 
-Error control: BDF measures the local error as the root mean square over all
-components. With ``tolerance="each"`` (default) rtol and atol are divided by
-``sqrt(B)``, which makes the error norm of every single variant at most the
-one-at-a-time tolerance (the stacked norm squared is the sum of the variants'
-norms squared over ``B``); ``"rms"`` keeps the tolerances as given (faster, every
-variant's error bounded only on average).
+Error control: with ``tolerance="each"`` (default) a step is accepted when the
+error norm of every single variant is within the one-at-a-time tolerance (the
+largest of the variants' norms); ``"rms"`` bounds the root mean square of the
+variants' norms (fewer steps when a few variants are hard, every variant's error
+bounded only on average).
 """
 
 from __future__ import annotations
@@ -28,10 +28,12 @@ from typing import Mapping, Sequence
 
 import numpy as np
 from scipy import sparse as sps
-from scipy.integrate import BDF
 
 from thermograph.errors import SimulationError, ThermographError
+from thermograph.simulate import rosenbrock
 from thermograph.simulate.inputs import Schedule
+from thermograph.simulate.results import SolverStats
+from thermograph.simulate.run import integral_atol
 
 KELVIN = 273.15
 #: Relative finite-difference step of the batched Jacobian (same as the model's own).
@@ -39,53 +41,71 @@ FD_STEP = 1e-7
 
 
 class _Blocks:
-    """``c J`` of the stacked system as per-variant blocks: Jxx (B, n, n) dense, Jqx as values (B, nnz)."""
-
-    __array_ufunc__ = None  # so that numpy scalars times a block matrix come to __rmul__
+    """``J`` of the stacked system as per-variant blocks: Jxx (B, n, n) dense, Jqx as values (B, nnz)."""
 
     def __init__(self, xx, qx):
         self.xx, self.qx = xx, qx
 
-    def __rmul__(self, c):
-        return _Blocks(c * self.xx, c * self.qx)
 
-    __mul__ = __rmul__
+class _BlockAlgebra:
+    """The linear algebra of :mod:`~thermograph.simulate.rosenbrock` block by block over ``B`` variants.
 
+    A stacked vector is ``(B, n + q)`` raveled: variant-major, temperatures first.
+    """
 
-class _Identity:
-    """The identity of the stacked system; ``I - c J`` gives the Newton matrix to invert."""
-
-    __array_ufunc__ = None
-
-    def __sub__(self, cJ: _Blocks):
-        return cJ
-
-
-class _BlockLU:
-    """Inverts ``I - c J`` block by block and solves with it (the energy integrals in closed form)."""
-
-    def __init__(self, n, q, B, rows_q, cols_q, stats):
-        self.n, self.q, self.B, self.cols_q, self.stats = n, q, B, cols_q, stats
-        # sums the (B, nnz) products c Jqx[e] dx[col e] into their rows
+    def __init__(self, n, q, B, rows_q, cols_q, each: bool):
+        self.n, self.q, self.B, self.cols_q, self.each = n, q, B, cols_q, each
+        # sums the (B, nnz) products Jqx[e] v[col e] into their rows
         self.to_rows = sps.csr_matrix((np.ones(len(rows_q)), (np.arange(len(rows_q)), rows_q)),
-                                      shape=(len(rows_q), q))
+                                      shape=(len(rows_q), q)).T.tocsr()
 
-    def lu(self, cJ: _Blocks):
-        self.stats["nlu"] += 1
+    def jacobian(self, jac, t, z):
+        return jac(t, z)
+
+    def temperatures(self, nz):
+        return np.tile(np.arange(self.n + self.q) < self.n, self.B)
+
+    def factor(self, J: _Blocks, gh):
         try:
-            inv = np.linalg.inv(np.eye(self.n) - cJ.xx)
+            return np.linalg.inv(np.eye(self.n) - gh * J.xx)
         except np.linalg.LinAlgError:
-            raise SimulationError("the Newton matrix of a variant is singular (a variant without a thermal path "
-                                  "or with zero heat capacity?)") from None
-        return inv, cJ.qx
+            raise SimulationError("the iteration matrix of a variant is singular (a variant without a thermal "
+                                  "path or with zero heat capacity?)") from None
 
-    def solve(self, LU, b):
-        inv, cqx = LU
+    def _qx(self, J: _Blocks, vx):
+        return (self.to_rows @ (J.qx * vx[:, self.cols_q]).T).T
+
+    def solve(self, W_inv, J, r, gh):
         n = self.n
-        b = b.reshape(self.B, n + self.q)
-        dx = np.matmul(inv, b[:, :n, None])[:, :, 0]
-        dq = b[:, n:] + (self.to_rows.T @ (cqx * dx[:, self.cols_q]).T).T
-        return np.concatenate([dx, dq], axis=1).ravel()
+        r = r.reshape(self.B, n + self.q)
+        k = np.empty_like(r)
+        k[:, :n] = np.matmul(W_inv, r[:, :n, None])[:, :, 0]
+        if self.q:
+            k[:, n:] = r[:, n:] + gh * self._qx(J, k[:, :n])
+        return k.ravel()
+
+    def jv(self, J, v):
+        n = self.n
+        vx = v.reshape(self.B, n + self.q)[:, :n]
+        out = np.empty((self.B, n + self.q))
+        out[:, :n] = np.matmul(J.xx, vx[:, :, None])[:, :, 0]
+        if self.q:
+            out[:, n:] = self._qx(J, vx)
+        return out.ravel()
+
+    def scale(self, z, z_new, f, elapsed, rtol, atol):
+        # as rosenbrock.Dense.scale, variant by variant
+        size = np.maximum(np.abs(z), np.abs(z_new)).reshape(self.B, self.n + self.q)
+        if self.q:
+            size[:, self.n:] = np.maximum(size[:, self.n:], np.abs(f.reshape(self.B, -1)[:, self.n:]) * elapsed)
+        return atol + rtol * size.ravel()
+
+    def rms(self, e):
+        e = e.reshape(self.B, self.n + self.q)
+        per = np.sqrt(np.mean(e[:, : self.n] ** 2, axis=1))
+        if self.q:
+            per = np.maximum(per, np.sqrt(np.mean(e[:, self.n:] ** 2, axis=1)))
+        return float(per.max() if self.each else np.sqrt(np.mean(per ** 2)))
 
 
 @dataclass
@@ -131,7 +151,7 @@ class BatchResult:
     def result(self, b: int):
         """Variant ``b`` as an ordinary :class:`~thermograph.simulate.results.Result` (observables, audit, CSV)."""
         from thermograph.simulate.audit import make_audit
-        from thermograph.simulate.results import Result, SolverStats
+        from thermograph.simulate.results import Result
         if self.E.shape[1] != self.model.q:
             raise ThermographError("this batch ran without energy integrals (audit=False): no Result with an audit")
         m = self.model.with_parameters(**self.values[b])
@@ -140,7 +160,8 @@ class BatchResult:
         T, E = self.T[b], self.E[b]
         audit = make_audit(m.quadrature_names, m.external, E[:, -1], E[:, 0], m.capacities(), m.states,
                            T[:, -1], T[:, 0])
-        stats = SolverStats(method="BDF (batch)", rtol=self.stats.get("rtol", 0.0), atol=self.stats.get("atol", 0.0))
+        stats = SolverStats(method=f"{rosenbrock.METHOD} (batch)", rtol=self.stats.get("rtol", 0.0),
+                            atol=self.stats.get("atol", 0.0))
         stats.nfev, stats.wall_s = self.stats.get("nfev", 0), self.stats.get("wall_s", 0.0)
         return Result(m, self.time, T, E, U, S, audit, stats, [], self.schedule)
 
@@ -177,7 +198,7 @@ def parameter_matrix(model, variants: Sequence[Mapping[str, float]]) -> np.ndarr
 
 
 def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float | None = None, start="cold", *,
-                   rtol: float = 1e-6, atol: float = 1e-6, output_dt: float = 1.0,
+                   rtol: float | None = None, atol: float | None = None, output_dt: float = 1.0,
                    tolerance: str = "each", audit: bool = True) -> BatchResult:
     """Integrate ``B`` parameter variants of ``model`` together over ``schedule``.
 
@@ -192,7 +213,9 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
     start
         ``"cold"`` (every node at the ambient input at t = 0), or a uniform start temperature. [K]
     rtol, atol
-        Tolerances of one variant, as for ``simulate`` (atol in K; energy integrals get 1e3 atol in J).
+        Tolerances of one variant, as for ``simulate`` (atol in K; energy integrals as in ``simulate``,
+        :func:`~thermograph.simulate.run.integral_atol`;
+        defaults those of the Rosenbrock-W stepper).
     output_dt
         Spacing of the output times. [s]
     tolerance
@@ -213,6 +236,8 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
     t_end = float(t_end if t_end is not None else (schedule.duration or 0.0))
     if not t_end > 0:
         raise ThermographError("the run needs a positive duration: give t_end or a schedule with a duration")
+    rtol = rosenbrock.RTOL if rtol is None else float(rtol)
+    atol = rosenbrock.ATOL if atol is None else float(atol)
     variants = _variant_values(model, values)
     B, n, q_model = len(variants), model.n, model.q
     if B == 1:
@@ -239,20 +264,25 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
             if node in model.states:
                 X0[model.states.index(node)] = v
     z0 = np.concatenate([X0, np.zeros((q, B))]).T.ravel()
-    scale = 1.0 / np.sqrt(B) if tolerance == "each" else 1.0
-    atol_vec = np.tile(np.concatenate([np.full(n, atol), np.full(q, 1e3 * atol)]), B) * scale
-    stats = {"nfev": 0, "njev": 0, "nlu": 0, "steps": 0, "rtol": rtol, "atol": atol, "variants": B}
+    atol_vec = np.tile(np.concatenate([np.full(n, atol), np.full(q, integral_atol(atol))]), B)
+    solver_stats = SolverStats(method=f"{rosenbrock.METHOD} (batch)", rtol=rtol, atol=atol)
     colour, n_col, rows, cols = model._colouring()
     rows_x, cols_x = rows[rows < n], cols[rows < n]
     rows_q, cols_q = rows[rows >= n] - n, cols[rows >= n]
     if not audit:
         rows_q, cols_q = rows_q[:0], cols_q[:0]
-    linalg = _BlockLU(n, q, B, rows_q, cols_q, stats)
+    algebra = _BlockAlgebra(n, q, B, rows_q, cols_q, each=tolerance == "each")
     r_all = np.concatenate([rows_x, n + rows_q])
     c_all = np.concatenate([cols_x, cols_q])
 
+    track = schedule.track(names, nominal, 0.0, t_end)
+    seg = {"end": t_end}
+
+    def inputs(t):
+        return track(t, left=track.affine and t >= seg["end"])  # before a step input's jump at the segment end
+
     def fun(t, z):
-        u = schedule.matrix(names, nominal, t)
+        u = inputs(t)
         Z = z.reshape(B, n + q).T
         d = model.rhs(t, Z, u, s0, P, K)[: n + q]
         if not np.all(np.isfinite(d)):
@@ -263,8 +293,7 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
 
     def jac(t, z):
         # coloured forward differences of every variant in one evaluation: columns (B, colours + 1)
-        stats["njev"] += 1
-        u = schedule.matrix(names, nominal, t)
+        u = inputs(t)
         X = z.reshape(B, n + q)[:, :n].T
         h = FD_STEP * np.maximum(np.abs(X), 1.0)
         Xp = np.repeat(X[:, :, None], n_col + 1, axis=2)
@@ -284,33 +313,26 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
     stops = np.concatenate([[0.0], schedule.breakpoints(names, 0.0, t_end), [t_end]])
     Zout = np.empty((len(z0), len(t_out)))  # filled in place: for 1000 VIPER variants this is 1.3 GB
     Zout[:, 0] = z0
-    k_out = 1
-    t0, z = 0.0, z0
+    k_out = [1]
+
+    def emit(tt, Zs):
+        Zout[:, k_out[0]:k_out[0] + len(tt)] = Zs
+        k_out[0] += len(tt)
+
+    t0, z, wstate = 0.0, z0, {}
     for t1 in stops[1:]:
-        solver = BDF(fun, t0, z, float(t1), rtol=rtol * scale, atol=atol_vec,
-                     jac=sps.csc_matrix((len(z0), len(z0))))
-        # the block-diagonal linear algebra in place of scipy's dense or sparse LU
-        solver.jac, solver.I = jac, _Identity()
-        solver.J = jac(t0, z)
-        solver.lu, solver.solve_lu = linalg.lu, linalg.solve
+        seg["end"] = float(t1)
         want = t_out[(t_out > t0) & (t_out <= t1)]
-        i = 0
-        while solver.status == "running":
-            solver.step()
-            stats["steps"] += 1
-            if solver.status == "failed":
-                raise SimulationError(f"the solver stopped: {solver.message}", location=f"t = {solver.t:.3f} s")
-            j = i
-            while j < len(want) and want[j] <= solver.t:
-                j += 1
-            if j > i:
-                dense = solver.dense_output()
-                Zout[:, k_out:k_out + j - i] = np.atleast_2d(dense(want[i:j])).reshape(len(z0), -1)
-                k_out += j - i
-                i = j
-        stats["nfev"] += solver.nfev
-        stats["segments"] = stats.get("segments", 0) + 1
-        t0, z = float(t1), solver.y.copy()
+        try:
+            rosenbrock.integrate(fun, jac, t0, float(t1), z, algebra, rtol, atol_vec, np.inf, want, [],
+                                 solver_stats, emit, knots=track.interior(), state=wstate)
+        except rosenbrock.Stalled as exc:
+            raise SimulationError(f"the solver stopped: {exc.message}", location=f"t = {exc.t:.3f} s") from None
+        solver_stats.segments += 1
+        t0, z = float(t1), Zout[:, k_out[0] - 1].copy()
+    stats = {"nfev": solver_stats.nfev, "njev": solver_stats.njev, "nlu": solver_stats.nlu,
+             "steps": solver_stats.nsteps, "rejected": solver_stats.nreject, "rtol": rtol, "atol": atol,
+             "variants": B, "segments": solver_stats.segments}
     Z = Zout.reshape(B, n + q, -1)
     T, E = Z[:, :n], Z[:, n:]
     closure = _closure(model, P, T, E, u0, s0) if audit else np.full(B, np.nan)

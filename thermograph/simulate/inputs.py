@@ -10,6 +10,7 @@ steps across a jump.
 
 from __future__ import annotations
 
+from bisect import bisect_left, bisect_right
 from dataclasses import dataclass
 from typing import Callable, Mapping
 
@@ -55,6 +56,15 @@ class Series:
             jumps = np.diff(self.values) != 0
             return self.time[1:][jumps]
         return np.array([])
+
+    def kinks(self) -> np.ndarray:
+        """Sample times where a linear interpolant changes slope (inside the sampled range). [s]"""
+        if self.kind != "linear" or len(self.time) < 3:
+            return self.time[[0, -1]] if len(self.time) > 1 and self.kind == "linear" else np.array([])
+        slope = np.diff(self.values) / np.diff(self.time)
+        bend = np.abs(np.diff(slope)) > 1e-12 * (1.0 + np.abs(slope[1:]))
+        # the held values outside the samples bend the interpolant at both ends too
+        return np.concatenate([self.time[:1], self.time[1:-1][bend], self.time[-1:]])
 
 
 Signal = float | Series | Callable[[np.ndarray], np.ndarray]
@@ -111,6 +121,64 @@ class Schedule:
         allp = np.unique(np.concatenate(pts))
         return allp[(allp > t0) & (allp < t1)]
 
+    def track(self, names, nominal, t0: float, t1: float) -> "InputTrack":
+        """Fast evaluation of the inputs on [t0, t1] (see :class:`InputTrack`)."""
+        return InputTrack(self, names, nominal, t0, t1)
+
     def unknown(self, names) -> list[str]:
         """Signals of this schedule that the model does not use."""
         return sorted(set(self.signals) - set(names))
+
+
+class InputTrack:
+    """The inputs of a schedule on [t0, t1] as affine pieces between their knots.
+
+    Between two consecutive knots (the kinks of linear series, the jumps of step
+    series, t0 and t1) every constant and series input is ``u_k + (t - t_k) s_k``:
+    evaluating that costs a bisection and two small array operations, where
+    :meth:`Schedule.matrix` interpolates every series again (about 30 us a call
+    for the aNEDC, paid at every right-hand-side evaluation). The knots are also
+    where a one-step integrator should end a step, so that the right-hand side is
+    smooth within each step. A schedule with an input given as a Python function
+    has no knots to offer: :attr:`affine` is False and calls go to
+    :meth:`Schedule.matrix`.
+    """
+
+    def __init__(self, schedule: Schedule, names, nominal, t0: float, t1: float):
+        self.schedule, self.names, self.nominal = schedule, list(names), list(nominal)
+        sigs = [schedule.signals.get(n, nominal[i]) for i, n in enumerate(self.names)]
+        self.affine = all(isinstance(g, (int, float, np.floating, Series)) for g in sigs)
+        pts = [np.array([t0, t1], dtype=float)]
+        if self.affine:
+            for g in sigs:
+                if isinstance(g, Series):
+                    pts.append(g.kinks() if g.kind == "linear" else g.breakpoints())
+        knots = np.unique(np.concatenate(pts))
+        self.knots = knots[(knots >= t0) & (knots <= t1)]
+        if not self.affine:
+            return
+        K = len(self.knots)
+        U = np.empty((K, len(sigs)))
+        S = np.zeros((K, len(sigs)))
+        for i, g in enumerate(sigs):
+            if isinstance(g, Series):
+                U[:, i] = g(self.knots)  # a step series is right-continuous: the new value at its jump
+                if g.kind == "linear" and K > 1:
+                    S[:-1, i] = np.diff(U[:, i]) / np.diff(self.knots)
+            else:
+                U[:, i] = float(g)
+        self._U, self._S, self._k = U, S, self.knots.tolist()
+
+    def interior(self) -> np.ndarray:
+        """Knots strictly inside (t0, t1): where the inputs bend. [s]"""
+        return self.knots[1:-1]
+
+    def __call__(self, t, left: bool = False) -> np.ndarray:
+        """Inputs at ``t``; ``left=True`` gives the limit from below (a step input before its jump)."""
+        if not self.affine or np.ndim(t):
+            if left and self.affine is False:
+                raise ThermographError("left limits need a schedule of constants and series")
+            return self.schedule.matrix(self.names, self.nominal, t)
+        k = (bisect_left if left else bisect_right)(self._k, t) - 1
+        k = min(max(k, 0), len(self._k) - 1)
+        return self._U[k] + (t - self._k[k]) * self._S[k]

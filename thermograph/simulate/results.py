@@ -24,6 +24,8 @@ class SolverStats:
     nfev: int = 0
     njev: int = 0
     nlu: int = 0
+    nsteps: int = 0
+    nreject: int = 0
     segments: int = 0
     wall_s: float = 0.0
 

@@ -1,6 +1,8 @@
-"""Integrate a compiled model over a schedule of inputs with scipy's stiff solvers.
+"""Integrate a compiled model over a schedule of inputs.
 
-- methods: BDF (default), Radau, LSODA, with the compiled analytic Jacobian, stepped
+- methods: ROS34PW2 (default: the Rosenbrock-W stepper of
+  :mod:`thermograph.simulate.rosenbrock`, which ends its steps where the inputs
+  bend), or scipy's BDF, Radau, LSODA, with the compiled Jacobian, stepped
   here (not through ``solve_ivp``) so that outputs are kept as soon as they are passed;
 - events: terminal zero crossings set switches (a thermostat opening), then
   the integration restarts from the event;
@@ -21,6 +23,7 @@ from scipy.integrate import BDF, LSODA, Radau
 from scipy.optimize import brentq
 
 from thermograph.errors import SimulationError, ThermographError
+from thermograph.simulate import rosenbrock
 from thermograph.simulate.audit import make_audit
 from thermograph.simulate.guard import enforce
 from thermograph.simulate.inputs import Schedule
@@ -75,7 +78,8 @@ def _initial_state(model, schedule, start, s0, hot_inputs=None):
 
 
 def simulate(model, schedule: Schedule | None = None, t_end: float | None = None, start="cold", *,
-             method: str = "BDF", rtol: float = 1e-6, atol: float = 1e-6, max_step: float = np.inf,
+             method: str = rosenbrock.METHOD, rtol: float | None = None, atol: float | None = None,
+             max_step: float = np.inf, first_step: float | None = None,
              output_dt: float = 1.0, t_eval=None, switches=None, progress=None, hot_inputs=None) -> Result:
     """Integrate ``model`` from ``start`` over ``schedule`` until ``t_end`` [s].
 
@@ -85,9 +89,15 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
         ``"cold"`` (every node at the ambient input), ``"hot"`` (steady state at
         the inputs of t = 0, or at ``hot_inputs`` {input: value} where given: the
         fully warm conditioning point), a uniform temperature [K], or {node: temperature [K]}.
+    method
+        ``"ROS34PW2"`` (default) or one of scipy's ``"BDF"``, ``"Radau"``, ``"LSODA"``.
     rtol, atol
         Solver tolerances (atol in K for temperatures; energy integrals get
-        ``atol`` times their scale).
+        :func:`integral_atol`). Defaults: 1e-5 and 1e-3 K for ROS34PW2 (an
+        error estimate per step; measured on the VIPER aNEDC it is more accurate
+        than BDF at its defaults), 1e-6 and 1e-6 K for scipy's methods.
+    max_step, first_step
+        Largest step and first step [s] (default: no limit; from the rates at the start).
     output_dt
         Spacing of the output times [s] (ignored when ``t_eval`` is given).
     progress
@@ -98,6 +108,11 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
     t_end = float(t_end if t_end is not None else (schedule.duration or 0.0))
     if not t_end > 0:
         raise ThermographError("the run needs a positive duration: give t_end or a schedule with a duration")
+    if method != rosenbrock.METHOD and method not in _METHODS:
+        raise ThermographError(f"unknown method {method!r}: expected one of {rosenbrock.METHOD}, {', '.join(_METHODS)}")
+    own = method == rosenbrock.METHOD
+    rtol = (rosenbrock.RTOL if own else 1e-6) if rtol is None else float(rtol)
+    atol = (rosenbrock.ATOL if own else 1e-6) if atol is None else float(atol)
     s = np.array(model.switch_initial if switches is None else switches, dtype=float)
     wall0 = _time.perf_counter()
     x0, s = _initial_state(model, schedule, start, s, hot_inputs)
@@ -111,6 +126,12 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
     stops = np.concatenate([[0.0], schedule.breakpoints(model.inputs, 0.0, t_end), [t_end]])
 
     names, nominal = model.inputs, model.input_nominal
+    track = schedule.track(names, nominal, 0.0, t_end)
+    seg = {"end": t_end}
+
+    def inputs(t):
+        # a segment ends at a jump of a step input: its last stages see the value before the jump
+        return track(t, left=track.affine and t >= seg["end"])
     stats = SolverStats(method=method, rtol=rtol, atol=atol)
     last_good = {"t": 0.0, "x": x0.copy(), "dx": np.zeros(model.n)}
     tick = {"wall": 0.0}
@@ -121,8 +142,7 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
             if now - tick["wall"] > 0.1:
                 tick["wall"] = now
                 progress(t, t_end)
-        u = schedule.matrix(names, nominal, t)
-        dz = model.rhs(t, z, u, s_cur)
+        dz = model.rhs(t, z, inputs(t), s_cur)
         if not np.all(np.isfinite(dz)):
             bad = [model.states[i] for i in np.flatnonzero(~np.isfinite(dz[: model.n]))]
             raise _Fault(t, bad, [model.quadrature_names[j] for j in np.flatnonzero(~np.isfinite(dz[model.n:]))])
@@ -130,21 +150,22 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
         return dz
 
     def jac(t, z):
-        return model.jacobian(t, z, schedule.matrix(names, nominal, t), s_cur)
+        return model.jacobian(t, z, inputs(t), s_cur)
 
     def make_event(k, spec):
         def ev(t, z):
-            return float(model.event_values(t, z[: model.n], schedule.matrix(names, nominal, t), s_cur)[k])
+            return float(model.event_values(t, z[: model.n], inputs(t), s_cur)[k])
         ev.terminal = True
         ev.direction = spec.direction
         return ev
 
-    # energy integrals are in J and grow to MJ: their absolute tolerance scales accordingly
-    atol_vec = atol * np.concatenate([np.ones(model.n), np.full(model.q, 1e3)])
+    atol_vec = np.concatenate([np.full(model.n, atol), np.full(model.q, integral_atol(atol))])
     ts, zs, ss = [], [], []
     events_log = []
     t0, z = 0.0, z0
     s_cur = s
+    wstate = {"h": first_step}  # step size and Jacobian of the Rosenbrock stepper, carried across segments
+    algebra = rosenbrock.Dense(model.n)
     if t_eval[0] == 0.0:
         ts.append(np.array([0.0]))
         zs.append(z0[:, None].copy())
@@ -155,12 +176,24 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
     try:
         while t0 < t_end:
             t1 = float(stops[stops > t0][0])
+            seg["end"] = t1
             watched = [e for e in model.events if _could_fire(e, s_cur, model)]
             evs = [make_event(model.events.index(e), e) for e in watched]
             seg_eval = np.append(t_eval[(t_eval > t0) & (t_eval < t1)], t1)
-            fired = _segment(fun, jac, t0, t1, z, method, rtol, atol_vec, max_step, seg_eval, evs, stats,
-                             lambda tt, zz: (ts.append(tt), zs.append(zz), ss.append(
-                                 np.repeat(s_cur[:, None], len(tt), axis=1))))
+
+            def emit(tt, zz):
+                ts.append(tt)
+                zs.append(zz)
+                ss.append(np.repeat(s_cur[:, None], len(tt), axis=1))
+            if own:
+                try:
+                    fired = rosenbrock.integrate(fun, jac, t0, t1, z, algebra, rtol, atol_vec, max_step, seg_eval,
+                                                 evs, stats, emit, knots=track.interior(), state=wstate)
+                finally:
+                    stats.segments += 1
+            else:
+                fired = _segment(fun, jac, t0, t1, z, method, rtol, atol_vec, max_step, seg_eval, evs, stats, emit,
+                                 first_step if t0 == 0.0 else None)
             if fired is not None:
                 k, te, ze = fired
                 spec = watched[k]
@@ -168,6 +201,7 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
                 for sw, val in spec.assign.items():
                     s_cur[model.switches.index(sw)] = val
                 events_log.append({"event": spec.name, "time_s": te, **dict(spec.assign)})
+                wstate["J"] = None  # the switched model has another Jacobian
                 t0, z = te, ze
                 continue
             t0, z = t1, zs[-1][:, -1]
@@ -181,7 +215,7 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
             text = (f"non-finite energy integrals of {', '.join(f.integrals)}; the nodes changing fastest at "
                     f"t = {last_good['t']:.3f} s are {_suspects(model, last_good)}")
         raise SimulationError(text, location=f"t = {f.t:.3f} s", partial=partial) from None
-    except _Stalled as f:
+    except (rosenbrock.Stalled, _Stalled) as f:
         partial = _assemble(model, schedule, ts, zs, ss, events_log, stats, wall0, x0, z0) if ts else None
         raise SimulationError(f"the solver stopped ({f.message}): the model diverges or is too stiff; the nodes "
                               f"changing fastest at t = {last_good['t']:.3f} s are {_suspects(model, last_good)}",
@@ -202,7 +236,19 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
 _METHODS = {"BDF": BDF, "Radau": Radau, "LSODA": LSODA}
 
 
-def _segment(fun, jac, t0, t1, z0, method, rtol, atol, max_step, t_out, events, stats, emit):
+def integral_atol(atol: float) -> float:
+    """Absolute tolerance of the energy integrals [J] for a temperature tolerance ``atol`` [K].
+
+    The integrals grow to kJ or MJ, so rtol sets their accuracy; the absolute part
+    only matters while one is near zero: 1e3 atol (a 1 kJ/K capacity) but at most
+    1 mJ, so that a short run of a small engine is not integrated to a coarser
+    relative accuracy than a long one (at atol = 1e-3 K, 1 J would be 1e-3 of a
+    kJ-sized integral).
+    """
+    return min(1e3 * atol, 1e-3)
+
+
+def _segment(fun, jac, t0, t1, z0, method, rtol, atol, max_step, t_out, events, stats, emit, first_step=None):
     """Integrate from t0 to t1 step by step, emitting outputs at ``t_out`` as soon as they are passed.
 
     Outputs are handed over after every accepted step, so a fault later in the
@@ -211,7 +257,8 @@ def _segment(fun, jac, t0, t1, z0, method, rtol, atol, max_step, t_out, events, 
     """
     if method not in _METHODS:
         raise ThermographError(f"unknown method {method!r}: expected one of {', '.join(_METHODS)}")
-    solver = _METHODS[method](fun, t0, z0, t1, rtol=rtol, atol=atol, max_step=max_step, jac=jac)
+    solver = _METHODS[method](fun, t0, z0, t1, rtol=rtol, atol=atol, max_step=max_step, jac=jac,
+                              first_step=first_step)
     g_old = [ev(t0, z0) for ev in events]
     i_out = 0
     try:

@@ -1,0 +1,112 @@
+"""The ROS34PW2 stepper: order 3 (also with a wrong Jacobian: a W-method), steps end on the inputs' knots,
+exact solutions of forced linear networks, exact energy closure, and the fast input track."""
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from thermograph.compile import compile_graph
+from thermograph.graph import EngineGraph
+from thermograph.simulate import Schedule, Series, simulate
+from thermograph.simulate import rosenbrock
+
+C, G, T_AMB, T0 = 1000.0, 10.0, 293.15, 393.15  # J/K, W/K, K, K: tau = C/G = 100 s
+
+
+def _lump():
+    g = EngineGraph("lump")
+    g.input("P", "W", nominal=0.0)
+    g.solid("mass", C)
+    g.boundary("ambient", T_AMB)
+    g.resistance("air", "mass", "ambient", 1.0 / G)
+    g.source("heater", sp.Symbol("P", real=True), "mass")
+    return g
+
+
+def _decay_error(model, h):
+    """Error at 200 s of the free decay T - T_amb = 100 exp(-t/tau) with every step exactly h."""
+    # tolerances so loose that first_step and max_step alone set the steps
+    r = simulate(model, Schedule({"P": 0.0}), 200.0, start=T0, rtol=1e3, atol=1e3, max_step=h, first_step=h,
+                 output_dt=h)
+    assert r.stats.nreject == 0 and r.stats.nsteps == round(200.0 / h)
+    exact = T_AMB + (T0 - T_AMB) * np.exp(-200.0 / (C / G))
+    return abs(r.T[0, -1] - exact)
+
+
+def test_third_order_convergence():
+    # ROS34PW2 is of order 3 (Rang and Angermann 2005): halving the step divides the error by 2^3
+    m = compile_graph(_lump())
+    e = [_decay_error(m, h) for h in (20.0, 10.0, 5.0)]
+    for coarse, fine in zip(e, e[1:]):
+        assert 2 ** 2.7 < coarse / fine < 2 ** 3.3
+
+
+@pytest.mark.parametrize("factor", [0.6, 1.5])
+def test_order_holds_with_a_wrong_jacobian(monkeypatch, factor):
+    # a W-method keeps its order for any matrix in place of the Jacobian: with 0.6 J or 1.5 J the error
+    # still falls as h^3 (a classical Rosenbrock method would drop to order 1 or 2), which is why one
+    # Jacobian can serve 30 steps
+    m = compile_graph(_lump())
+    real = m.jacobian
+    monkeypatch.setattr(m, "jacobian", lambda *a, **k: factor * real(*a, **k))
+    e = [_decay_error(m, h) for h in (20.0, 10.0, 5.0)]
+    for coarse, fine in zip(e, e[1:]):
+        assert 2 ** 2.7 < coarse / fine < 2 ** 3.3
+
+
+def test_ramped_heater_exact_solution_and_steps_on_the_knots():
+    # P rises linearly 0 -> 1000 W over 0-100 s, then stays: C T' = P(t) - G (T - T_amb).
+    # Ramp part with x = T - T_amb, a = 10 W/s: x = (a/G)(t - tau (1 - exp(-t/tau))); after 100 s x relaxes to
+    # 1000/G = 100 K: x = 100 + (x(100) - 100) exp(-(t - 100)/tau).
+    m = compile_graph(_lump())
+    sched = Schedule({"P": Series(np.array([0.0, 100.0]), np.array([0.0, 1000.0]))})
+    r = simulate(m, sched, 300.0, start=T_AMB)
+    tau, a = C / G, 10.0
+    x100 = a / G * (100.0 - tau * (1 - np.exp(-1.0)))
+    t = r.time
+    exact = np.where(t <= 100.0, a / G * (t - tau * (1 - np.exp(-t / tau))),
+                     100.0 + (x100 - 100.0) * np.exp(-(t - 100.0) / tau))
+    np.testing.assert_allclose(r.T[0] - T_AMB, exact, rtol=0, atol=2e-3)  # atol 1e-3 K + rtol 1e-5 per step
+    assert r.audit.closure_relative < 1e-12  # the stages keep the linear invariant to rounding
+
+
+def test_no_step_crosses_a_knot(monkeypatch):
+    # record the steps' ends: every knot of the inputs is one of them
+    m = compile_graph(_lump())
+    knots = np.array([0.0, 7.0, 19.5, 40.0, 41.0, 90.0])
+    sched = Schedule({"P": Series(knots, np.array([0.0, 300.0, 50.0, 800.0, 0.0, 400.0]))})
+    ends = []
+    real = rosenbrock._hermite
+
+    def spy(t0, h, *args):
+        ends.append(t0 + h)
+        return real(t0, h, *args)
+    monkeypatch.setattr(rosenbrock, "_hermite", spy)
+    simulate(m, sched, 120.0, start=T_AMB)
+    for k in knots[1:]:
+        assert np.min(np.abs(np.array(ends) - k)) == 0.0, k
+
+
+def test_input_track_matches_the_schedule_and_its_left_limits():
+    rng = np.random.default_rng(3)
+    t = np.cumsum(rng.uniform(0.5, 2.0, 60))
+    sched = Schedule({"P": Series(t, rng.uniform(0, 1e3, 60)),
+                      "on": Series(t[::5], (np.arange(len(t[::5])) % 2).astype(float), "previous")})
+    names, nominal = ["P", "on", "T_amb"], [0.0, 0.0, 298.15]
+    track = sched.track(names, nominal, 0.0, t[-1] + 10.0)
+    for tt in np.concatenate([rng.uniform(0.0, t[-1] + 10.0, 300), t]):
+        np.testing.assert_allclose(track(tt), sched.matrix(names, nominal, tt), rtol=1e-12, atol=1e-9)
+    jump = t[::5][1]
+    assert track(jump)[1] == 1.0 and track(jump, left=True)[1] == 0.0  # a step input's value before its jump
+    assert set(t[::5][1:]) <= set(track.interior())
+
+
+def test_default_stepper_and_bdf_agree_on_a_cycle():
+    # the same forced network under a kinked 1 Hz trace: the two integrators agree to their tolerances
+    m = compile_graph(_lump())
+    rng = np.random.default_rng(0)
+    sched = Schedule({"P": Series(np.arange(0.0, 301.0), rng.uniform(0, 2000.0, 301))})
+    a = simulate(m, sched, 300.0, start=T_AMB)
+    b = simulate(m, sched, 300.0, start=T_AMB, method="BDF", rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(a.T, b.T, rtol=0, atol=5e-3)
+    np.testing.assert_allclose(a.E[:, -1], b.E[:, -1], rtol=1e-4)
