@@ -47,6 +47,15 @@ class _Named:
 
     code_names: dict = {}
     named: dict = {}
+    term_orders: dict = {}
+
+    def _as_ordered_terms(self, expr, order=None):
+        # the NumPy and the plain-Python printer order the same sums: sort each once per model
+        key = (expr, order or self.order)
+        hit = self.term_orders.get(key)
+        if hit is None:
+            hit = self.term_orders[key] = super()._as_ordered_terms(expr, order)
+        return hit
 
     def _print(self, expr, **kwargs):
         name = self.named.get(expr) if isinstance(expr, sp.Basic) else None
@@ -140,6 +149,7 @@ class _Cse:
     def __init__(self):
         self.done: dict[tuple, Block] = {}
         self.counter = 0
+        self.term_orders: dict = {}
 
     def __call__(self, exprs, thorough: bool = False) -> Block:
         key = (tuple(exprs), thorough)
@@ -164,6 +174,7 @@ class _Writer:
         self.printer = _ScalarPrinter(settings) if scalar else _Printer(settings)
         self.printer.code_names = names.code
         self.cse = cse or _Cse()
+        self.printer.term_orders = self.cse.term_orders
         self._rendered: dict[int, tuple[Block, list[str]]] = {}
 
     def emit(self, line: str, indent: int = 1):

@@ -74,25 +74,61 @@ class SymbolicSystem:
 _EXPANDED: dict = {}
 
 
-def _x(expr) -> sp.Expr:
-    """Expand correlation calls (``vogel(T_film)``) into the physics functions' expressions."""
-    expr = sp.sympify(expr)
-    apps = [a for a in expr.atoms(AppliedUndef) if a.func.__name__ in registry.CORRELATIONS]
-    if not apps:
-        return expr
-    # outermost calls only: expanding one expands the calls nested in its arguments
-    inner = {x for a in apps for arg in a.args for x in arg.atoms(AppliedUndef)}
-    rep = {}
-    for a in apps:
-        if a in inner:
-            continue
-        hit = _EXPANDED.get(a)
-        if hit is None:
-            if len(_EXPANDED) > 20000:
-                _EXPANDED.clear()
-            hit = _EXPANDED[a] = registry.expand(a)
-        rep[a] = hit
-    return registry.expand(expr.xreplace(rep))
+def _expand_call(app) -> sp.Expr:
+    hit = _EXPANDED.get(app)
+    if hit is None:
+        if len(_EXPANDED) > 20000:
+            _EXPANDED.clear()
+        # innermost calls first: expanding one expands the calls nested in its arguments
+        hit = _EXPANDED[app] = registry.expand(app)
+    return hit
+
+
+class _Rewriter:
+    """``expr.xreplace(rule)`` and the expansion of correlation calls, each subtree done once per system.
+
+    A link's heat flow sits in the balances of both its nodes, its ``Q:`` observable and
+    its energy integral: rewriting each of those separately rebuilt the same trees four
+    times (sympy's ``xreplace`` keeps no memory between calls). Results are those of
+    ``xreplace``: a node is rebuilt with ``func(*args)`` only when an argument changed.
+    """
+
+    def __init__(self, rule: dict):
+        self.rule = rule
+        self._replaced: dict = {}
+        self._expanded: dict = {}
+
+    def replace(self, e) -> sp.Expr:
+        """``e`` with the rule's symbols replaced (like ``e.xreplace(rule)``)."""
+        out = self._replaced.get(e)
+        if out is None:
+            if e in self.rule:
+                out = self.rule[e]
+            elif not e.args:
+                out = e
+            else:
+                args = [self.replace(a) for a in e.args]
+                out = e.func(*args) if any(a is not b for a, b in zip(args, e.args)) else e
+            self._replaced[e] = out
+        return out
+
+    def expand(self, e) -> sp.Expr:
+        """Correlation calls (``vogel(T_film)``) expanded into the physics functions' expressions."""
+        out = self._expanded.get(e)
+        if out is None:
+            if isinstance(e, AppliedUndef) and e.func.__name__ in registry.CORRELATIONS:
+                out = _expand_call(e)  # (also a call without arguments)
+            elif not e.args:
+                out = e
+            else:
+                args = [self.expand(a) for a in e.args]
+                out = e.func(*args) if any(a is not b for a, b in zip(args, e.args)) else e
+            self._expanded[e] = out
+        return out
+
+    def __call__(self, e) -> sp.Expr:
+        """Boundary temperatures replaced, then correlation calls expanded."""
+        return self.expand(self.replace(sp.sympify(e)))
 
 
 def friction_power(graph: EngineGraph, fmep: sp.Expr) -> sp.Expr:
@@ -230,25 +266,25 @@ class _Builder:
             observables["FMEP:total"] = sp.Add(*groups.values())
 
         # a boundary's temperature symbol may appear in any user expression: replace it everywhere
-        bT = self.boundary_T
-        terms = {n: {k: sp.sympify(v).xreplace(bT) for k, v in t.items()} for n, t in terms.items()}
-        observables = {k: sp.sympify(v).xreplace(bT) for k, v in observables.items()}
-        quad = {k: sp.sympify(v).xreplace(bT) for k, v in quad.items()}
+        rw = _Rewriter(self.boundary_T)
+        terms = {n: {k: rw.replace(sp.sympify(v)) for k, v in t.items()} for n, t in terms.items()}
+        observables = {k: rw.replace(sp.sympify(v)) for k, v in observables.items()}
+        quad = {k: rw.replace(sp.sympify(v)) for k, v in quad.items()}
         states = [n for n in g.state_nodes()]
         # correlation calls stay compact in the printed balances and are expanded for compilation
-        net = [_x(sp.Add(*terms[n.name].values())) for n in states]
-        algebraic = self.order_algebraic({n.name: _x(sp.Add(*terms[n.name].values()))
+        net = [rw.expand(sp.Add(*terms[n.name].values())) for n in states]
+        algebraic = self.order_algebraic({n.name: rw.expand(sp.Add(*terms[n.name].values()))
                                           for n in g.algebraic_nodes()},
-                                         {k: _x(sp.sympify(e).xreplace(bT)) for k, (e, _) in g.signals.items()})
+                                         {k: rw(e) for k, (e, _) in g.signals.items()})
         for n in g.nodes.values():
             observables.setdefault(f"T:{n.name}", self.T(n.name))
         for name in g.signals:
             observables[name] = sp.Symbol(name, real=True)  # solved with the algebraic nodes
         balances = {name: t for name, t in terms.items() if g.nodes[name].kind != "boundary"}
         return SymbolicSystem(g, [n.name for n in states], [n.T for n in states],
-                              [_x(n.capacity.xreplace(bT)) for n in states], net, algebraic, self.boundary_T,
-                              {k: _x(v) for k, v in observables.items()}, {k: _x(v) for k, v in quad.items()},
-                              external, balances)
+                              [rw(n.capacity) for n in states], net, algebraic, self.boundary_T,
+                              {k: rw.expand(sp.sympify(v)) for k, v in observables.items()},
+                              {k: rw.expand(v) for k, v in quad.items()}, external, balances)
 
     def order_algebraic(self, residuals: dict[str, sp.Expr], signals: dict[str, sp.Expr] | None = None
                         ) -> list[Algebraic]:
