@@ -33,6 +33,7 @@ from thermograph.errors import SimulationError, ThermographError
 from thermograph.simulate import rosenbrock
 from thermograph.simulate.inputs import Schedule
 from thermograph.simulate.results import SolverStats
+from thermograph.simulate.rosenbrock import GAMMA
 from thermograph.simulate.run import integral_atol
 
 KELVIN = 273.15
@@ -75,23 +76,20 @@ class _BlockAlgebra:
     def _qx(self, J: _Blocks, vx):
         return (self.to_rows @ (J.qx * vx[:, self.cols_q]).T).T
 
-    def solve(self, W_inv, J, r, gh):
+    def stage(self, W_inv, J, r, comb, hJ):
+        # as rosenbrock.Dense.stage, block by block
         n = self.n
         r = r.reshape(self.B, n + self.q)
         k = np.empty_like(r)
-        k[:, :n] = np.matmul(W_inv, r[:, :n, None])[:, :, 0]
+        rx = r[:, :n]
+        if comb is not None:
+            cx = comb.reshape(self.B, n + self.q)[:, :n]
+            rx = rx + hJ * np.matmul(J.xx, cx[:, :, None])[:, :, 0]
+        k[:, :n] = np.matmul(W_inv, rx[:, :, None])[:, :, 0]
         if self.q:
-            k[:, n:] = r[:, n:] + gh * self._qx(J, k[:, :n])
+            v = GAMMA * k[:, :n] if comb is None else cx + GAMMA * k[:, :n]
+            k[:, n:] = r[:, n:] + hJ * self._qx(J, v)
         return k.ravel()
-
-    def jv(self, J, v):
-        n = self.n
-        vx = v.reshape(self.B, n + self.q)[:, :n]
-        out = np.empty((self.B, n + self.q))
-        out[:, :n] = np.matmul(J.xx, vx[:, :, None])[:, :, 0]
-        if self.q:
-            out[:, n:] = self._qx(J, vx)
-        return out.ravel()
 
     def scale(self, z, z_new, f, elapsed, rtol, atol):
         # as rosenbrock.Dense.scale, variant by variant

@@ -54,8 +54,12 @@ ORDER = 3
 #: max 0.014 K and 5e-6 relative in the energy integrals (BDF at its 1e-6 default: 0.11 K, 4e-5).
 RTOL, ATOL = 1e-5, 1e-3
 
-#: Jacobian refreshed after this many accepted steps (or after a rejected step with an old one).
+#: Jacobian refreshed after this many accepted steps (or after two rejected steps in a row).
 JACOBIAN_AGE = 30
+#: The inverted iteration matrix is kept while the step stays within this factor of the one it was
+#: made for (as a W-method with the Jacobian scaled by their ratio); a batch of 1000 VIPER variants
+#: spends ~30 ms on each block inversion.
+REUSE = 1.5
 
 _SAFETY, _GROW, _SHRINK = 0.9, 3.0, 0.2
 
@@ -90,16 +94,21 @@ class Dense:
         # scipy's lu_solve call, and a W-method needs no more than an approximation
         return np.linalg.inv(np.eye(self.n) - gh * J[: self.n])
 
-    def solve(self, W_inv, J, r, gh):
+    def stage(self, W_inv, J, r, comb, hJ):
+        """Stage value k of ``(I - gamma hJ J) k = r + hJ J comb`` (``comb`` None for the first stage).
+
+        Temperatures: ``kx = W^-1 (rx + hJ Jxx comb_x)``; integrals in closed form, one product with
+        Jqx: ``kq = rq + hJ Jqx (comb_x + gamma kx)``.
+        """
         n = self.n
         k = np.empty_like(r)
-        k[:n] = W_inv @ r[:n]
-        k[n:] = r[n:] + gh * (J[n:] @ k[:n])
+        if comb is None:
+            k[:n] = W_inv @ r[:n]
+            k[n:] = r[n:] + (GAMMA * hJ) * (J[n:] @ k[:n])
+        else:
+            k[:n] = W_inv @ (r[:n] + hJ * (J[:n] @ comb[:n]))
+            k[n:] = r[n:] + hJ * (J[n:] @ (comb[:n] + GAMMA * k[:n]))
         return k
-
-    def jv(self, J, v):
-        """``J v`` for a full-length ``v`` (only its temperatures matter)."""
-        return J @ v[: self.n]
 
     def scale(self, z, z_new, f, elapsed, rtol, atol):
         """Error scale ``atol + rtol |z|``; an energy integral's |z| is at least its flow times the run's
@@ -185,18 +194,18 @@ def integrate(fun, jac, t0, t1, z0, algebra, rtol, atol, max_step, t_out, events
                 hh = t_stop - t
             if hh < 1e-10 * max(1.0, abs(t)):
                 raise Stalled(t, f"step size {hh:.3g} s too small at t = {t:.6g} s")
-            gh = GAMMA * hh
-            if lu_h != hh:
-                W_inv, lu_h = la.factor(J, gh), hh
+            if lu_h is None or not 1.0 / REUSE <= hh / lu_h <= REUSE:
+                W_inv, lu_h = la.factor(J, GAMMA * hh), hh
                 stats.nlu += 1
+            # the matrix of the W-method is (lu_h / hh) J: with it, I - gamma hh A is the matrix inverted
+            # for lu_h, and the stages' A-terms are lu_h J (the method's order holds for any A)
             for i in range(4):
                 if i:
                     r = hh * fun(t + C[i] * hh, z + A[i, :i] @ K[:i])
                     stats.nfev += 1
-                    r += hh * la.jv(J, G[i, :i] @ K[:i])
+                    K[i] = la.stage(W_inv, J, r, G[i, :i] @ K[:i], lu_h)
                 else:
-                    r = hh * f
-                K[i] = la.solve(W_inv, J, r, gh)
+                    K[i] = la.stage(W_inv, J, hh * f, None, lu_h)
             z_new = z + B @ K
             en = la.rms(((B - B_HAT) @ K) / la.scale(z, z_new, f, t + hh - t_start, rtol, atol))
             if not en <= 1.0:  # also catches a nan from a stage that left the physical range
