@@ -99,3 +99,31 @@ def test_all_problems_are_collected():
         g.validate()
     assert len(info.value.problems) == 3
     assert "3 problems" in str(info.value)
+
+
+def test_value_checks_are_made_at_every_check_temperature():
+    # a heat transfer coefficient that turns negative only when warm (above 350 K): the cold and mid
+    # check points (263.15 K, 320 K) pass, the fully warm one (375 K) must still be checked and fail
+    g = base()
+    T = sp.Symbol("T_block", real=True)
+    g.convection("warm_only", "block", "ambient", area=0.1, h=350.0 - T)
+    with pytest.raises(GraphError, match=r"link warm_only: h must be positive, found -25 "):
+        g.validate()
+    # and a signal that depends on a temperature carries its value at each point into the checks
+    g = base()
+    g.signal("dT_warm", T - 350.0, "K")
+    g.convection("via_signal", "block", "ambient", area=0.1, h=-sp.Symbol("dT_warm", real=True))
+    with pytest.raises(GraphError, match=r"link via_signal: h must be positive, found -25 "):
+        g.validate()
+
+
+def test_mass_balance_zero_by_algebra_passes():
+    # a split whose parts add up to the inflow symbolically: conserved (the numbers are not even needed)
+    g = base()
+    f = g.parameter("split", 0.3)
+    g.stream("branch", sp.Symbol("cp_oil", real=True))
+    g.flows.pop("back")
+    g.flow("to_branch", "gallery", "branch", 0.05 * f)
+    g.flow("rest", "gallery", "sump", 0.05 * (1 - f))
+    g.flow("branch_back", "branch", "sump", 0.05 * f)
+    g.validate()

@@ -29,22 +29,25 @@ def dependency_order(params: Mapping[str, Parameter]) -> list[str]:
         for s in p.value.free_symbols:
             if s.name in params:
                 G.add_edge(s.name, p.name)
-    cycles = [c for c in nx.simple_cycles(G)]
-    if cycles:
+    if not nx.is_directed_acyclic_graph(G):  # (listing the cycles costs more than the check)
+        cycles = [c for c in nx.simple_cycles(G)]
         raise GraphError([f"circular parameter definition: {' -> '.join(c + [c[0]])}" for c in cycles[:5]],
                          location=f"parameter {cycles[0][0]}")
-    return list(nx.lexicographical_topological_sort(G, key=lambda n: list(params).index(n)))
+    position = {name: i for i, name in enumerate(params)}
+    return list(nx.lexicographical_topological_sort(G, key=position.__getitem__))
 
 
-def resolve(params: Mapping[str, Parameter], overrides: Mapping[str, float] | None = None) -> dict[str, float]:
+def resolve(params: Mapping[str, Parameter], overrides: Mapping[str, float] | None = None,
+            order: list[str] | None = None) -> dict[str, float]:
     """Numeric value of every parameter (formulas evaluated in dependency order).
 
     Parameters whose formula uses something other than parameters (an input, a
-    temperature) are left out; the model treats them as expressions.
+    temperature) are left out; the model treats them as expressions. ``order`` is
+    :func:`dependency_order` of ``params`` when the caller has it already.
     """
     overrides = dict(overrides or {})
     values: dict[str, float] = {}
-    for name in dependency_order(params):
+    for name in (dependency_order(params) if order is None else order):
         if name in overrides:
             values[name] = float(overrides[name])
             continue
@@ -65,9 +68,10 @@ def resolve(params: Mapping[str, Parameter], overrides: Mapping[str, float] | No
     return values
 
 
-def base_and_derived(params: Mapping[str, Parameter]) -> tuple[list[str], list[str]]:
-    """Split parameters into those holding a plain number and those holding a formula."""
-    order = dependency_order(params)
+def base_and_derived(params: Mapping[str, Parameter], order: list[str] | None = None
+                     ) -> tuple[list[str], list[str]]:
+    """Split parameters into those holding a plain number and those holding a formula (in dependency order)."""
+    order = dependency_order(params) if order is None else order
     base = [n for n in order if params[n].value.is_Number]
     derived = [n for n in order if not params[n].value.is_Number]
     return base, derived

@@ -35,6 +35,8 @@ class _Checker:
         self.g = g
         self.problems: list[str] = []
         self.symbols = g.symbols()
+        self.order: list[str] | None = None       # parameters in dependency order, once known
+        self.varying: set = set()                 # symbols whose value differs between the check points
 
     def bad(self, msg: str):
         self.problems.append(msg)
@@ -163,10 +165,14 @@ class _Checker:
 
     # ---------------------------------------------------------- value checks
     def _points(self):
-        """Substitution dictionaries for numeric checks."""
+        """Substitution dictionaries for numeric checks.
+
+        The points differ only in the node temperatures and the signals that depend on
+        them (``self.varying``); everything else has the same value at every point.
+        """
         g = self.g
         try:
-            pvals = parammod.resolve(g.parameters)
+            pvals = parammod.resolve(g.parameters, order=self.order)
         except GraphError as exc:
             self.problems.extend(exc.problems)
             return []
@@ -174,18 +180,29 @@ class _Checker:
         base.update({sp.Symbol(k, real=True): i.nominal for k, i in g.inputs.items()})
         base.update({sp.Symbol(k, real=True): s.initial for k, s in g.switches.items()})
         base[sp.Symbol("t", real=True)] = 100.0
+        base = {k: sp.Float(v) for k, v in base.items()}
+        self.varying = {n.T for n in g.nodes.values()}
         pts = []
-        order = self._signal_order()
         for T in _CHECK_TEMPERATURES:
-            d = dict(base)
-            d.update({n.T: T for n in g.nodes.values()})
-            pt = {k: sp.Float(v) for k, v in d.items()}
-            for name in order:  # signals in dependency order, like spreadsheet helper cells
-                v = self._num(g.signals[name][0], pt)
-                if v is not None:
-                    pt[sp.Symbol(name, real=True)] = sp.Float(v)
+            pt = dict(base)
+            pt.update({n.T: sp.Float(T) for n in g.nodes.values()})
             pts.append(pt)
+        for name in self._signal_order():  # signals in dependency order, like spreadsheet helper cells
+            sym = sp.Symbol(name, real=True)
+            expr = g.signals[name][0]
+            if expr.free_symbols & self.varying:
+                self.varying.add(sym)
+            for pt, v in zip(pts, self._at(expr, pts)):
+                if v is not None:
+                    pt[sym] = sp.Float(v)
         return pts
+
+    def _at(self, expr, pts):
+        """Values of ``expr`` at the points, lazily; computed once when it depends on nothing that varies."""
+        if not (sp.sympify(expr).free_symbols & self.varying):
+            v = self._num(expr, pts[0])
+            return (v for _ in pts)
+        return (self._num(expr, pt) for pt in pts)
 
     def _signal_order(self) -> list[str]:
         import networkx as nx
@@ -222,8 +239,7 @@ class _Checker:
             return
 
         def positive(label, expr, allow_zero=False):
-            for pt in pts:
-                v = self._num(expr, pt)
+            for v in self._at(expr, pts):
                 if v is None:
                     self.bad(f"{label} = {expr} does not evaluate to a finite real number at the nominal point")
                     return
@@ -245,8 +261,7 @@ class _Checker:
                 elif k in ("h", "mdot_a", "mdot_b"):
                     positive(f"link {lk.name}: {k}", v, allow_zero=True)
                 elif k == "effectiveness":
-                    for pt in pts:
-                        e = self._num(v, pt)
+                    for e in self._at(v, pts):
                         if e is None or not 0 <= e <= 1:
                             self.bad(f"link {lk.name}: effectiveness must lie in [0, 1], found {e} ({v})")
                             break
@@ -264,8 +279,7 @@ class _Checker:
             total = sum(fr_map.values(), sp.Integer(0))
             for k, v in fr_map.items():
                 positive(f"{label}: fraction to {k}", v, allow_zero=True)
-            for pt in pts:
-                v = self._num(total, pt)
+            for v in self._at(total, pts):
                 if v is None or abs(v - 1) > 1e-9:
                     self.bad(f"{label}: heat fractions must sum to 1, they sum to {v if v is None else round(v, 12)}")
                     break
@@ -297,12 +311,12 @@ class _Checker:
             if n.kind == "stream" and not outs:
                 continue  # reported elsewhere if it matters; a stream may end in a boundary only
             balance = sum((f.mdot for f in ins), sp.Integer(0)) - sum((f.mdot for f in outs), sp.Integer(0))
-            if sp.simplify(balance) == 0:
-                continue
-            for pt in pts:
-                v = self._num(balance, pt)
-                scale = max([abs(self._num(f.mdot, pt) or 0) for f in ins + outs] + [1e-30])
+            scales = zip(*(self._at(f.mdot, pts) for f in ins + outs))
+            for v, flows in zip(self._at(balance, pts), scales):
+                scale = max([abs(m or 0) for m in flows] + [1e-30])
                 if v is None or abs(v) > 1e-9 * scale:
+                    if sp.simplify(balance) == 0:  # zero symbolically: conserved whatever the numbers say
+                        break
                     self.bad(f"node {n.name}: mass flow is not conserved: in {' + '.join(f.name for f in ins) or '0'}"
                              f" - out {' + '.join(f.name for f in outs) or '0'} = {v:.6g} kg/s at the nominal point"
                              if v is not None else f"node {n.name}: mass balance cannot be evaluated")
@@ -330,7 +344,7 @@ class _Checker:
                          f"or friction term that needs them")
         if not self.problems:
             try:
-                parammod.dependency_order(self.g.parameters)
+                self.order = parammod.dependency_order(self.g.parameters)
             except GraphError as exc:
                 self.problems.extend(exc.problems)
         # values can be checked only when every name resolves; connectivity never blocks them
