@@ -91,7 +91,7 @@ def compile_viper_warm(repeat):
     return {"seconds": statistics.median(times)}
 
 
-def _run_cycle(spec, repeat):
+def _run_cycle(spec, repeat, **kw):
     from thermograph.compile import compile_graph
     from thermograph.simulate import simulate
     m = compile_graph(_viper())
@@ -99,16 +99,22 @@ def _run_cycle(spec, repeat):
     times, nfev = [], 0
     for _ in range(repeat):
         t = time.perf_counter()
-        r = simulate(m, sched, start=298.15)
+        r = simulate(m, sched, start=298.15, **kw)
         times.append(time.perf_counter() - t)
         nfev = r.stats.nfev
-    return {"seconds": statistics.median(times), "nfev": nfev, "njev": r.stats.njev,
-            "closure": r.audit.closure_relative, "rhs_us": _rhs_us(m)}
+    return {"seconds": statistics.median(times), "nfev": nfev, "njev": r.stats.njev, "steps": r.stats.nsteps,
+            "method": r.stats.method, "closure": r.audit.closure_relative, "rhs_us": _rhs_us(m)}
 
 
 @case
 def anedc_viper(repeat):
     return _run_cycle("anedc", repeat)
+
+
+@case
+def anedc_viper_bdf(repeat):
+    # scipy's BDF at its default tolerances, for comparison with the default stepper
+    return _run_cycle("anedc", repeat, method="BDF")
 
 
 @case
@@ -283,6 +289,11 @@ def _g(r, name, key, fmt="{:.3g}", unit=""):
     return (fmt.format(v) if isinstance(v, (int, float)) else str(v)) + unit
 
 
+def _ratio(r, a, b):
+    x, y = r.get(a[0], {}).get(a[1]), r.get(b[0], {}).get(b[1])
+    return f"{x / y:.2f}" if isinstance(x, (int, float)) and isinstance(y, (int, float)) and y else "n/a"
+
+
 def table(res: dict) -> str:
     """The results as the markdown table of benchmarks/README.md (goals of issue 8 beside them)."""
     r = res["results"]
@@ -292,8 +303,11 @@ def table(res: dict) -> str:
            f"code generation {_g(r, 'compile_viper_cold', 'codegen_s', unit=' s')})", "3 s"),
         ("VIPER compile, warm (cached)", _g(r, "compile_viper_warm", "seconds", unit=" s"), "0.3 s"),
         ("VIPER aNEDC from cold (1180 s)", _g(r, "anedc_viper", "seconds", unit=" s")
-         + f", {_g(r, 'anedc_viper', 'nfev', '{}')} RHS evaluations, "
+         + f" ({_g(r, 'anedc_viper', 'method', '{}')}), {_g(r, 'anedc_viper', 'steps', '{}')} steps, "
+           f"{_g(r, 'anedc_viper', 'nfev', '{}')} RHS evaluations, "
            f"{_g(r, 'anedc_viper', 'rhs_us', '{:.0f}')} us per RHS", "0.3 s"),
+        ("the same with scipy's BDF (rtol = atol = 1e-6)", _g(r, "anedc_viper_bdf", "seconds", unit=" s")
+         + f", {_g(r, 'anedc_viper_bdf', 'nfev', '{}')} RHS evaluations", ""),
         ("VIPER 1500 s warm-up, 2000 rev/min 30 N m", _g(r, "warmup_1500s_viper", "seconds", unit=" s")
          + f", {_g(r, 'warmup_1500s_viper', 'nfev', '{}')} evaluations", ""),
         ("NumPy reference vs thermograph, RHS at one state", "max relative difference "
@@ -305,9 +319,11 @@ def table(res: dict) -> str:
          _g(r, "reference_anedc", "rhs_ratio", "{:.2f}")
          + f" ({_g(r, 'reference_anedc', 'rhs_us_thermograph', '{:.0f}')}"
          f" vs {_g(r, 'reference_anedc', 'rhs_us_reference', '{:.0f}')} us)", "<= 1.5"),
-        ("ratio thermograph / reference, per aNEDC",
+        ("ratio thermograph / reference, per aNEDC, both with scipy's BDF",
          _g(r, "reference_anedc", "cycle_ratio", "{:.2f}") + f" ({_g(r, 'reference_anedc', 'cycle_s_thermograph')}"
          f" vs {_g(r, 'reference_anedc', 'cycle_s_reference')} s)", "<= 1.5"),
+        ("ratio thermograph (its default stepper) / reference (BDF), per aNEDC",
+         _ratio(r, ("anedc_viper", "seconds"), ("reference_anedc", "cycle_s_reference")), ""),
     ]
     for B in (1, 10, 100, 1000):
         name = f"batch_{B}"

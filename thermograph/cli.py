@@ -100,7 +100,8 @@ def cmd_run(args) -> int:
     from thermograph.report.progress import ProgressBar
     bar = None if args.quiet else ProgressBar(f"{graph.name} {cycle.name}")
     try:
-        result = simulate(model, sched, start=T_start, hot_inputs=hot, progress=bar)
+        result = simulate(model, sched, start=T_start, hot_inputs=hot, progress=bar, method=args.method,
+                          rtol=args.rtol, atol=args.atol)
     except SimulationError as exc:
         if exc.partial is not None:
             exc.partial.to_csv(out / "timeseries.csv")
@@ -239,6 +240,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--start", help="cold, hot or a start temperature in degC")
     r.add_argument("--out", default="out", help="output folder (default ./out)")
     r.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    r.add_argument("--method", default="ROS34PW2", choices=("ROS34PW2", "BDF", "Radau", "LSODA"),
+                   help="integrator (default ROS34PW2; scipy's BDF, Radau, LSODA to cross-check)")
+    r.add_argument("--rtol", type=float, help="relative tolerance (default 1e-5, scipy's methods 1e-6)")
+    r.add_argument("--atol", type=float, help="absolute tolerance in K (default 1e-3, scipy's methods 1e-6)")
     r.set_defaults(func=cmd_run)
     n = sub.add_parser("new", help="write a documented template engine workbook")
     n.add_argument("path", help="workbook to create (.xlsx)")

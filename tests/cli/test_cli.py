@@ -24,6 +24,20 @@ def test_run_demo_writes_the_four_outputs(tmp_path, capsys):
     assert capsys.readouterr().err == ""  # --quiet
 
 
+def test_run_with_scipys_bdf_gives_the_same_answer(tmp_path):
+    # --method cross-checks the default Rosenbrock-W stepper against scipy's BDF: same fuel and friction to
+    # their tolerances (1e-5 and 1e-6 relative per step), the method named in summary.json
+    out = {}
+    for method in ("ROS34PW2", "BDF"):
+        d = tmp_path / method
+        assert main(["run", "demo", "--cycle", "anedc", "--out", str(d), "--quiet", "--method", method]) == 0
+        out[method] = json.loads((d / "summary.json").read_text())
+        assert out[method]["solver"]["method"] == method
+    a, b = out["ROS34PW2"], out["BDF"]
+    assert a["energy"]["friction"] == pytest.approx(b["energy"]["friction"], rel=1e-4)
+    assert a["final"]["T_degC"]["sump"] == pytest.approx(b["final"]["T_degC"]["sump"], abs=0.01)
+
+
 def test_equations_text_and_latex(capsys):
     assert main(["equations", "demo", "--node", "gallery"]) == 0
     out = capsys.readouterr().out

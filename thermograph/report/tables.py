@@ -73,9 +73,10 @@ def run_rows(s) -> list[dict]:
     sv = s.get("solver", {})
     rows += [("solver", {"text": f"{sv.get('method')} (rtol {sv.get('rtol')}, atol {sv.get('atol')})",
                          "value": sv.get("method")}),
+             ("steps (rejected)", {"text": f"{sv.get('nsteps')} ({sv.get('nreject')})", "value": sv.get("nsteps")}),
              ("right-hand side evaluations", num(s, "", "solver", "nfev")),
              ("Jacobian evaluations", num(s, "", "solver", "njev")),
-             ("LU decompositions", num(s, "", "solver", "nlu")),
+             ("iteration matrices factorised", num(s, "", "solver", "nlu")),
              ("integration segments", num(s, "", "solver", "segments")),
              ("solver wall time [s]", num(s, "", "solver", "wall_s"))]
     return [{"label": k, **v} for k, v in rows]
