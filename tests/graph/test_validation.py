@@ -127,3 +127,24 @@ def test_mass_balance_zero_by_algebra_passes():
     g.flow("rest", "gallery", "sump", 0.05 * (1 - f))
     g.flow("branch_back", "branch", "sump", 0.05 * f)
     g.validate()
+
+
+def test_fingerprint_follows_structure_not_values():
+    g = base()
+    f = g.fingerprint()
+    assert g.copy().fingerprint() == f
+    assert g.with_parameters(cp_oil=1900.0).fingerprint() == f  # a number is an argument of the compiled code
+
+    def with_h(k):
+        x = base()
+        x.links.pop("air")
+        x.convection("air", "block", "ambient", area=0.5, h=sp.sqrt(sp.Symbol("cp_oil", real=True) / 210 + k))
+        return x.fingerprint()
+
+    # the same expression built again spells the same; a change deep inside it (a leaf) does not
+    assert with_h(1) == with_h(1) != f
+    assert with_h(2) != with_h(1)
+    other = base()
+    other.parameters.pop("cp_oil")
+    other.parameter("cp_oil", 2 * sp.Symbol("k", real=True))
+    assert other.fingerprint() != f

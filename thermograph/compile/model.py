@@ -393,7 +393,7 @@ def compile_graph(graph: EngineGraph, use_cache: bool = True, analytic_jacobian:
     graph = graph.copy()
     timings = {}
     params = list(parammod.dependency_order(graph.parameters))
-    base, derived = parammod.base_and_derived(graph.parameters)
+    base, derived = parammod.base_and_derived(graph.parameters, params)
     p_base = np.array([float(graph.parameters[b].value) for b in base])
     fingerprint = graph.fingerprint()
     k = cache.key(fingerprint, CODEGEN_VERSION)
@@ -421,8 +421,12 @@ def compile_graph(graph: EngineGraph, use_cache: bool = True, analytic_jacobian:
     events = list(graph.events.values())
     initial_nodes = list(graph.initial)
     if analytic_jacobian is None:
-        size = sum(sp.count_ops(e) for e in system.net_heat)
-        size += sum(sp.count_ops(a.explicit if a.explicit is not None else a.residual) for a in system.algebraic)
+        # counted until the bound is passed (size_ops is then a lower bound): only the decision is needed
+        size = 0
+        for e in [*system.net_heat, *(a.explicit if a.explicit is not None else a.residual for a in system.algebraic)]:
+            size += sp.count_ops(e)
+            if size > ANALYTIC_JACOBIAN_MAX_OPS:
+                break
         analytic_jacobian = size <= ANALYTIC_JACOBIAN_MAX_OPS
         timings["size_ops"] = size
     try:

@@ -22,6 +22,7 @@ from typing import Iterable, Mapping
 
 import networkx as nx
 import sympy as sp
+from sympy.core.function import AppliedUndef
 
 from thermograph.errors import GraphError
 from thermograph.graph.elements import (
@@ -290,8 +291,7 @@ class EngineGraph:
         Two graphs with the same fingerprint compile to the same functions; the
         numeric values of parameters are arguments of those functions.
         """
-        def s(e):
-            return sp.srepr(e)
+        s = _Spelling()
         doc = {
             "displacement": self.displacement,
             "parameters": [(p.name, s(p.value) if not p.value.is_Number else "number")
@@ -344,6 +344,29 @@ class EngineGraph:
     def __repr__(self) -> str:
         return (f"EngineGraph({self.name!r}: {len(self.nodes)} nodes, {len(self.links)} links, "
                 f"{len(self.flows)} flows, {len(self.sources)} sources, {len(self.frictions)} friction terms)")
+
+
+class _Spelling:
+    """An exact text of an expression (like ``sympy.srepr``), each shared subtree spelled once.
+
+    Atoms and function classes are spelled by ``srepr`` (a symbol's assumptions, a
+    float's precision); a compound expression is its class and its arguments' texts, which
+    determine it. ``srepr`` of every expression of the graph again was most of a warm compile.
+    """
+
+    def __init__(self):
+        self._memo: dict[int, tuple] = {}
+
+    def __call__(self, e) -> str:
+        hit = self._memo.get(id(e))
+        if hit is None:
+            if not e.args:
+                text = sp.srepr(e)
+            else:
+                head = sp.srepr(e.func) if isinstance(e, AppliedUndef) else type(e).__name__
+                text = f"{head}({', '.join(self(a) for a in e.args)})"
+            hit = self._memo[id(e)] = (e, text)  # the expression is kept alive: its id stays its own
+        return hit[1]
 
 
 def valid_name(name: str) -> bool:
