@@ -142,16 +142,11 @@ def cmd_compare(args) -> int:
 
 
 def cmd_diagnose(args) -> int:
-    import inspect
     from thermograph.validate.commands import run_diagnose
-    extra = {}
-    if args.force:  # overwrite an existing patched workbook (never the input: run_diagnose refuses that)
-        if "force" not in inspect.signature(run_diagnose).parameters:
-            raise ThermographError("--force is not supported by diagnose in this version: remove the existing "
-                                   "output workbook or choose another --out")
-        extra["force"] = True
+    # --force overwrites an existing patched workbook (never the input: run_diagnose refuses that)
     return run_diagnose(load_graph(args.workbook), args.workbook, args.measurements, args.out, args.apply,
-                        args.cycle, args.start, args.quiet, **extra)
+                        args.cycle, args.start, args.quiet, force=args.force,
+                        scheduler="serial" if args.serial else (args.scheduler or "local"), n_workers=args.workers)
 
 
 def cmd_new(args) -> int:
@@ -290,6 +285,10 @@ def build_parser() -> argparse.ArgumentParser:
                            "re-run")
             c.add_argument("--force", action="store_true", help="with --apply: overwrite an existing patched "
                            "workbook in --out (never the input workbook)")
+            c.add_argument("--scheduler", help="address of an existing Dask scheduler for the fits' batches "
+                           "(default: a local cluster)")
+            c.add_argument("--serial", action="store_true", help="no Dask: every batch in this process")
+            c.add_argument("--workers", type=int, default=2, help="workers of the local cluster (default 2)")
         c.set_defaults(func=func)
     return p
 

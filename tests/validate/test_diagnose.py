@@ -138,3 +138,15 @@ def test_sizes_of_the_fast_cases():
     assert size("cold_start_friction", {"A_cold_start": 0.4, "tau_cold_start": 60.0}, FRICTION, FIXED) >= 3.0
     assert size("gearbox_sump_loss", 5.0, TEMPERATURES, ANEDC) >= 3.0
     assert np.isfinite(size("piston_viscosity", {"w_piston_bulk": 0.7}, ("FMEP:total",), FIXED))
+
+
+def test_fits_on_a_dask_local_cluster_equal_the_serial_run():
+    # issue 8: the fits' batches fan out as chunks of columns on a LocalCluster (2 worker processes); the same
+    # chunks computed here give the same numbers, bit for bit
+    pytest.importorskip("dask.distributed")
+    meas = measurements("sump_mass", {"k_sump_mass": 0.6}, TEMPERATURES, ANEDC, seed=2)
+    serial = diagnose(engine(), meas, scheduler="serial", chunk=64)
+    dist = diagnose(engine(), meas, scheduler="local", n_workers=2, chunk=64)
+    assert dist.order == serial.order and dist.order[0] == "sump_mass"
+    for k, f in serial.fits.items():
+        assert np.array_equal(dist.fits[k].theta, f.theta) and dist.fits[k].chi2 == f.chi2, k

@@ -98,12 +98,13 @@ class SweepResult:
         return out
 
 
-def _client(scheduler, n_workers, processes, timeout):
+def dask_client(scheduler, n_workers: int = 2, processes: bool = True, timeout: float = 10.0):
+    """(client, cluster or None): a LocalCluster for ``None``/``"local"``, else the scheduler at that address."""
     try:
         from dask.distributed import Client, LocalCluster
     except ImportError:
-        raise ThermographError("distributed sweeps need Dask: pip install 'thermograph[dask]' "
-                               "(or run with scheduler 'serial')") from None
+        raise ThermographError("distributed runs need Dask: pip install 'thermograph[dask]' "
+                               "(or run serially: --serial)") from None
     if scheduler in (None, "local"):
         cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=processes,
                                dashboard_address=None)
@@ -116,7 +117,7 @@ def _client(scheduler, n_workers, processes, timeout):
 
 def sweep(model, vary: Mapping[str, Sequence[float]], schedule: Schedule | None = None, t_end: float | None = None,
           start="cold", *, scheduler: str | None = None, chunk: int = DEFAULT_CHUNK, n_workers: int = 2,
-          processes: bool = True, rtol: float = 1e-6, atol: float = 1e-6, output_dt: float = 10.0,
+          processes: bool = True, rtol: float | None = None, atol: float | None = None, output_dt: float = 10.0,
           timeout: float = 10.0) -> SweepResult:
     """Run every combination of ``vary`` ({base parameter: values}) over ``schedule``.
 
@@ -133,6 +134,8 @@ def sweep(model, vary: Mapping[str, Sequence[float]], schedule: Schedule | None 
         a scheduler address, or ``"serial"``.
     chunk
         Variants per task (one vectorised batch each).
+    rtol, atol
+        Tolerances of every variant (default: the stepper's, as for ``simulate``).
     output_dt
         Sampling of the temperatures the peaks are taken from. [s]
     timeout
@@ -157,7 +160,7 @@ def sweep(model, vary: Mapping[str, Sequence[float]], schedule: Schedule | None 
         parts = [_run_chunk(model, c, *args) for c in chunks]
         label = "serial"
     else:
-        client, cluster = _client(scheduler, n_workers, processes, timeout)
+        client, cluster = dask_client(scheduler, n_workers, processes, timeout)
         try:
             remote = client.scatter(model, broadcast=True)
             futures = [client.submit(_run_chunk, remote, c, *args, pure=False) for c in chunks]
@@ -174,4 +177,4 @@ def sweep(model, vary: Mapping[str, Sequence[float]], schedule: Schedule | None 
                        label, stats)
 
 
-__all__ = ["sweep", "SweepResult", "grid", "parse_vary"]
+__all__ = ["sweep", "SweepResult", "grid", "parse_vary", "dask_client"]

@@ -111,11 +111,20 @@ class Batch:
     extra
         Variants integrated together with the base run that the defect correction
         needs (their corrected outputs are in ``extra_outputs``): a batch for free.
+    chunk
+        Columns integrated together (a chord iteration runs until all columns of a
+        chunk converge, so the chunking is part of what is computed).
+    executor
+        A ``dask.distributed.Client``: :meth:`run` sends its chunks to the cluster's
+        workers (the batch travels once); the same chunks give the same numbers as
+        a serial run.
     """
 
     def __init__(self, model, schedule: Schedule, grid, start="cold", outputs=(), hot_inputs=None, reference=None,
-                 extra=()):
+                 extra=(), chunk: int = BLOCK, executor=None):
         self.model = model
+        # columns per integration; with an executor (a dask.distributed Client) the chunks are its tasks
+        self.chunk, self.executor, self._remote_self = max(1, int(chunk)), executor, None
         self.schedule = schedule
         self.t = np.asarray(grid, dtype=float)
         steps = np.diff(self.t)
@@ -179,13 +188,36 @@ class Batch:
     def run(self, variants: list[Variant]) -> dict[str, np.ndarray]:
         """Outputs ``name -> (len(variants), T)`` for the variants, defect-corrected."""
         out = {o: np.empty((len(variants), self.t.size)) for o in self.outputs}
-        for b0 in range(0, len(variants), BLOCK):
-            block = variants[b0:b0 + BLOCK]
-            res = self._integrate_robust(block)
+        blocks = [variants[b0:b0 + self.chunk] for b0 in range(0, len(variants), self.chunk)]
+        if self.executor is not None and len(blocks) > 1:
+            parts = self._remote(blocks)
+        else:
+            parts = [self._integrate_robust(block) for block in blocks]
+        b0 = 0
+        for block, res in zip(blocks, parts):
             for o in self.outputs:
                 out[o][b0:b0 + len(block)] = res[o] + self.defect[o]
+            b0 += len(block)
         self._add_fmep(out, variants)
         return out
+
+    def _remote(self, blocks) -> list[dict]:
+        """The chunks as tasks of the executor's cluster, results in order (failed labels merged)."""
+        client = self.executor
+        if self._remote_self is None:
+            self._remote_self = client.scatter(self, broadcast=True)
+        futures = [client.submit(_run_block, self._remote_self, block, pure=False) for block in blocks]
+        parts = []
+        for res, failed in client.gather(futures):
+            parts.append(res)
+            self.failed.extend(failed)
+        return parts
+
+    def __getstate__(self):
+        # what a worker needs: no client, no cache of parameter vectors
+        state = dict(self.__dict__)
+        state.update(executor=None, _remote_self=None, _p_cache={})
+        return state
 
     def _integrate_robust(self, variants: list[Variant]) -> dict[str, np.ndarray]:
         """:meth:`_integrate`, halving a block that fails until the failing variants are found.
@@ -374,6 +406,13 @@ class Batch:
             for o in self.outputs:
                 out[o][:, k0:k1] = np.broadcast_to(obs[o], (L * B,)).reshape(L, B).T
         return out
+
+
+def _run_block(batch: Batch, block: list[Variant]):
+    """One task on a worker: a chunk's outputs before the defect correction, and the labels that failed."""
+    n0 = len(batch.failed)
+    res = batch._integrate_robust(block)
+    return res, batch.failed[n0:]
 
 
 __all__ = ["Batch", "Variant"]

@@ -60,10 +60,12 @@ def _patched_path(source: str, out: Path, n: int, force: bool = False) -> Path:
 
 
 def run_diagnose(graph, source: str, measurements, out, apply=None, cycle=None, start=None, quiet=False,
-                 force=False) -> int:
+                 force=False, scheduler=None, n_workers=2) -> int:
     """``thermograph diagnose``: compare, localise, discover; with ``apply`` add candidate N and re-run.
 
-    ``force`` lets ``--apply`` replace an earlier patched workbook in ``out`` (never the input).
+    ``force`` lets ``--apply`` replace an earlier patched workbook in ``out`` (never the input);
+    ``scheduler`` and ``n_workers`` say where the fits' batches run (see
+    :func:`~thermograph.validate.diagnose.diagnose`).
     """
     from thermograph.validate.diagnose import apply_candidate, diagnose
     from thermograph.validate.effects import combined
@@ -73,8 +75,10 @@ def run_diagnose(graph, source: str, measurements, out, apply=None, cycle=None, 
     # the engine with every candidate effect at null: the diagnosis compiles the same graph (a cache hit then)
     model = compile_graph(combined(graph)[0])
     meas = read_measurements(measurements, known_signals(model))
-    _say(quiet, f"diagnosing {graph.name} against {meas.source} ({', '.join(meas.signals)}) ...")
-    d = diagnose(graph, meas, cycle=cycle, start=start)
+    where = {None: "", "serial": "", "local": f" on a local Dask cluster of {n_workers} workers"}.get(
+        scheduler, f" on the Dask cluster at {scheduler}")
+    _say(quiet, f"diagnosing {graph.name} against {meas.source} ({', '.join(meas.signals)}){where} ...")
+    d = diagnose(graph, meas, cycle=cycle, start=start, scheduler=scheduler, n_workers=n_workers)
     out.mkdir(parents=True, exist_ok=True)
     applied, after_cmp = None, None
     if apply is not None:

@@ -20,7 +20,7 @@ import numpy as np
 from thermograph.compile import compile_graph
 from thermograph.errors import ThermographError
 from thermograph.validate import localise, ranking
-from thermograph.validate.batch import Batch
+from thermograph.validate.batch import BLOCK, Batch
 from thermograph.validate.compare import Comparison, compare, metrics_document, setup_for
 from thermograph.validate.discovery import (GenericFriction, GenericHeat, friction_drivers, friction_heat_shares,
                                             friction_power_series, heat_drivers, stepwise)
@@ -129,7 +129,8 @@ def _discover(model, power_of_fmep, ev, data, screened_singles, singles, has_fme
 
 
 def diagnose(graph, meas: Measurements, cycle=None, start=None, effects=None, generic: bool = True,
-             sensors: bool = True, separate: bool = True, calibration: bool = True) -> Diagnosis:
+             sensors: bool = True, separate: bool = True, calibration: bool = True, scheduler: str | None = None,
+             n_workers: int = 2, chunk: int | None = None) -> Diagnosis:
     """Hold ``graph`` against ``meas``: compare, localise, discover (see the module docstring).
 
     Parameters
@@ -146,7 +147,35 @@ def diagnose(graph, meas: Measurements, cycle=None, start=None, effects=None, ge
         Include the generic candidates, the sensor models, the calibration test.
     separate
         Simulate the experiments that would separate ambiguous candidates.
+    scheduler, n_workers
+        ``None``/``"serial"``: every batch in this process; ``"local"``: a Dask
+        LocalCluster of ``n_workers`` processes; an address: an existing Dask cluster.
+        The fits' batches are cut into chunks of columns that run as tasks.
+    chunk
+        Columns per chunk (default 256 serial, 64 on a cluster so that a fit's few
+        hundred columns make several tasks). The chunks are part of what is computed
+        (a chord iteration converges per chunk): a serial run with the same ``chunk``
+        gives the same numbers as a distributed one.
     """
+    client = cluster = None
+    if scheduler not in (None, "serial"):
+        from thermograph.simulate.sweep import dask_client
+        client, cluster = dask_client(scheduler, n_workers)
+    try:
+        return _diagnose(graph, meas, cycle, start, effects, generic, sensors, separate, calibration, client,
+                         chunk or (DASK_CHUNK if client is not None else BLOCK))
+    finally:
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+#: Columns per task when the batches run on a Dask cluster.
+DASK_CHUNK = 64
+
+
+def _diagnose(graph, meas, cycle, start, effects, generic, sensors, separate, calibration, client, chunk):
     import time
     tm = {}
     t0 = time.perf_counter()
@@ -186,7 +215,7 @@ def diagnose(graph, meas: Measurements, cycle=None, start=None, effects=None, ge
              + [c for v in singles["friction"].values() for c in v] + cals)
     items, index = screen_items(first)
     batch = Batch(model, setup.schedule, setup.grid, setup.start, data.signals, setup.hot_inputs,
-                  reference=run, extra=[c.variant(th) for c, th in items])
+                  reference=run, extra=[c.variant(th) for c, th in items], chunk=chunk, executor=client)
     ev = Evaluator(batch, data)
     R = np.stack([data.residual({s: batch.extra_outputs[s][j] for s in data.signals}) for j in range(len(items))]) \
         if items else np.zeros((0, ev.r0.size))
