@@ -4,7 +4,8 @@ What is checked: every temporary really occurs more than once and comes after th
 temporaries it uses; code printed from a block computes the block's expressions (also
 where the printer builds new subexpressions itself, e.g. ``(x + y)**2`` out of
 ``(x + y)**-2``, which must never name a temporary assigned later); the observables
-of a compiled model equal sympy's evaluation of their expressions.
+of a compiled model equal sympy's evaluation of their expressions; the fast path that skips
+``sympy.cse`` on a formula with nothing to share gives exactly what ``cse`` gives.
 """
 
 import math
@@ -12,10 +13,12 @@ import math
 import numpy as np
 import pytest
 import sympy as sp
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from thermograph.compile import compile_graph
 from thermograph.compile.codegen import _Cse, _ScalarPrinter, _Writer
-from thermograph.compile.subexpressions import Block
+from thermograph.compile.subexpressions import Block, nothing_to_share
 from thermograph.graph import EngineGraph
 
 a, b, c, d = sp.symbols("x_0 x_1 x_2 x_3", real=True)
@@ -85,3 +88,50 @@ def test_observables_equal_sympy_at_random_states():
         point = {sp.Symbol("T_amb", real=True): 293.15, T0: x[m.states.index("m0")], T1: x[m.states.index("m1")]}
         for name, expr in m.system.observables.items():
             assert float(obs[name]) == pytest.approx(float(sp.sympify(expr).xreplace(point)), rel=1e-12), name
+
+
+_leaves = st.sampled_from([a, b, c, d, sp.Integer(2), sp.Integer(-3), sp.Rational(1, 4), sp.Float(0.5),
+                           sp.Float(-1.25), sp.pi])
+
+
+def _grow(children):
+    return st.one_of(
+        st.tuples(children, children).map(lambda t: t[0] + t[1]),
+        st.tuples(children, children).map(lambda t: t[0] - t[1]),
+        st.tuples(children, children).map(lambda t: t[0] * t[1]),
+        st.tuples(children, children).map(lambda t: t[0] / t[1]),
+        st.tuples(children, st.sampled_from([2, -1, -2, sp.Rational(1, 2), sp.Rational(-1, 3), 1.5]))
+          .map(lambda t: t[0] ** t[1]),
+        children.map(sp.exp),
+        st.tuples(children, children).map(lambda t: _max(*t)),
+    )
+
+
+def _max(x, y):
+    try:
+        return sp.Max(x, y)
+    except ValueError:  # a complex number from a power of a negative one
+        return x * y
+
+
+_exprs = st.recursive(_leaves, _grow, max_leaves=8)
+
+
+@settings(max_examples=150, deadline=None)
+@given(_exprs)
+def test_nothing_to_share_means_cse_returns_the_expression(expr):
+    # the fast path must give exactly what sympy's cse gives, or decline
+    expr = sp.sympify(expr)
+    if nothing_to_share(expr):
+        reps, (reduced,) = sp.cse([expr], symbols=sp.numbered_symbols("c0_"))
+        assert reps == []
+        assert reduced == expr and sp.srepr(reduced) == sp.srepr(expr)
+
+
+def test_nothing_to_share_declines_what_cse_would_change():
+    s = a + b
+    assert nothing_to_share(sp.pi * a**2 / 4)           # a typical parameter formula
+    assert not nothing_to_share(sp.exp(s) + s**2)      # s occurs twice
+    assert not nothing_to_share(a * b * c + a * b * d)  # two products share a*b
+    assert not nothing_to_share(-a - b - c)            # cse pulls the sign out of the sum
+    assert not nothing_to_share(c / (a + b) ** 2)      # cse looks at (a + b)**2

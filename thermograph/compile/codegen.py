@@ -19,7 +19,7 @@ from sympy.printing.numpy import NumPyPrinter
 from sympy.printing.pycode import PythonCodePrinter
 
 from thermograph.compile.equations import SymbolicSystem
-from thermograph.compile.subexpressions import Block
+from thermograph.compile.subexpressions import Block, nothing_to_share
 
 #: Bump when the generated code changes shape: it invalidates cached models.
 CODEGEN_VERSION = 9
@@ -156,7 +156,9 @@ class _Cse:
         hit = self.done.get(key)
         if hit is None:
             tag = f"c{self.counter}_"
-            if thorough:
+            if thorough and len(exprs) == 1 and nothing_to_share(exprs[0]):
+                hit = Block.of([], list(exprs))  # what cse would return (most parameter formulas)
+            elif thorough:
                 # no "basic" optimizations: their factor_terms pass took most of the cold compile for little gain
                 reps, reduced = sp.cse(list(exprs), symbols=sp.numbered_symbols(tag))
                 hit = Block.of(reps, reduced)

@@ -79,3 +79,37 @@ def _postorder(e, done: set):
     for a in e.args:
         yield from _postorder(a, done)
     yield e
+
+
+def nothing_to_share(expr, limit: int = 60) -> bool:
+    """True when ``sympy.cse([expr])`` has nothing to do: it would return ``([], [expr])``.
+
+    Conservative (a False only costs the call of ``cse``): no subexpression occurs twice,
+    no sum or product carries a sign that ``cse``'s ``opt_cse`` pass would pull out, no
+    power of a compound base has a negative exponent (``opt_cse`` would look at its
+    reciprocal), and no two sums or two products have two arguments in common
+    (``opt_cse`` would factor them out). Larger expressions are left to ``cse``.
+    Most parameter formulas (``pi*BORE**2/4``) pass; ``cse`` costs ~0.3 ms on each.
+    """
+    seen: set = set()
+    groups: list[tuple[type, frozenset]] = []
+    stack = [expr]
+    while stack:
+        e = stack.pop()
+        if e.is_Atom:
+            continue
+        if e in seen or len(seen) >= limit or not e.is_commutative:
+            return False
+        seen.add(e)
+        if isinstance(e, (sp.Add, sp.Mul)):
+            if e.could_extract_minus_sign() and not (-e).is_Atom:
+                return False
+            groups.append((type(e), frozenset(e.args)))
+        elif isinstance(e, sp.Pow) and e.exp.could_extract_minus_sign() and not e.base.is_Atom:
+            return False
+        stack.extend(e.args)
+    for i, (kind, args) in enumerate(groups):
+        for kind2, args2 in groups[i + 1:]:
+            if kind is kind2 and len(args & args2) >= 2:
+                return False
+    return True
