@@ -110,3 +110,22 @@ def test_default_stepper_and_bdf_agree_on_a_cycle():
     b = simulate(m, sched, 300.0, start=T_AMB, method="BDF", rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(a.T, b.T, rtol=0, atol=5e-3)
     np.testing.assert_allclose(a.E[:, -1], b.E[:, -1], rtol=1e-4)
+
+
+def test_sparse_algebra_of_a_large_network_gives_the_dense_answer(monkeypatch):
+    # a 60-element conduction chain heated at one end: the sparse path (SuperLU) and the dense one agree
+    from thermograph.compile.model import CompiledModel
+    g = EngineGraph("chain")
+    g.boundary("ambient", T_AMB)
+    for i in range(60):
+        g.solid(f"e{i}", 500.0)
+        if i:
+            g.resistance(f"k{i}", f"e{i - 1}", f"e{i}", 0.05)
+    g.resistance("air", "e59", "ambient", 0.5)
+    g.source("heater", 200.0, "e0")
+    m = compile_graph(g)
+    dense = simulate(m, None, 600.0, start=T_AMB)
+    monkeypatch.setattr(CompiledModel, "SPARSE_ABOVE", 10)
+    sparse = simulate(m, None, 600.0, start=T_AMB)
+    np.testing.assert_allclose(sparse.T, dense.T, rtol=0, atol=1e-9)
+    assert sparse.audit.closure_relative < 1e-12

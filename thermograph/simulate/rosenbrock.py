@@ -126,6 +126,36 @@ class Dense:
         return max(out, float(np.sqrt(np.mean(e[n:] ** 2)))) if len(e) > n else out
 
 
+class Sparse(Dense):
+    """:class:`Dense` for large networks: ``J`` a scipy sparse matrix, ``W`` factorised by SuperLU.
+
+    A dense inverse costs n^3 (2000 states: about a second per factorisation); the
+    network's Jacobian has a few entries per row, so its sparse LU grows about
+    linearly with the number of states.
+    """
+
+    def jacobian(self, jac, t, z):
+        from scipy import sparse as sps
+        J = jac(t, z)
+        J = sps.csr_matrix(J)[:, : self.n]
+        return J[: self.n].tocsc(), J[self.n:].tocsr()
+
+    def factor(self, J, gh):
+        from scipy import sparse as sps
+        from scipy.sparse.linalg import splu
+        return splu((sps.identity(self.n, format="csc") - gh * J[0]).tocsc())
+
+    def stage(self, W_lu, J, r, comb, hJ):
+        n = self.n
+        Jxx, Jqx = J
+        k = np.empty_like(r)
+        rx = r[:n] if comb is None else r[:n] + hJ * (Jxx @ comb[:n])
+        k[:n] = W_lu.solve(rx)
+        v = GAMMA * k[:n] if comb is None else comb[:n] + GAMMA * k[:n]
+        k[n:] = r[n:] + hJ * (Jqx @ v)
+        return k
+
+
 def _hermite(t0, h, z0, f0, z1, f1):
     """Cubic Hermite interpolant of a step from the end values and slopes (error O(h^4), like the method)."""
     def at(t):

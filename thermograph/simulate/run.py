@@ -165,7 +165,7 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
     t0, z = 0.0, z0
     s_cur = s
     wstate = {"h": first_step}  # step size and Jacobian of the Rosenbrock stepper, carried across segments
-    algebra = rosenbrock.Dense(model.n)
+    algebra = (rosenbrock.Sparse if model.n + model.q > model.SPARSE_ABOVE else rosenbrock.Dense)(model.n)
     if t_eval[0] == 0.0:
         ts.append(np.array([0.0]))
         zs.append(z0[:, None].copy())
