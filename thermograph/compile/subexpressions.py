@@ -102,7 +102,9 @@ def nothing_to_share(expr, limit: int = 60) -> bool:
             return False
         seen.add(e)
         if isinstance(e, (sp.Add, sp.Mul)):
-            if e.could_extract_minus_sign() and not (-e).is_Atom:
+            # opt_cse rewrites a signed sum or product as -1 times its negation unless that is an atom (-x)
+            if e.could_extract_minus_sign() and not (
+                    len(e.args) == 2 and e.args[0] is sp.S.NegativeOne and e.args[1].is_Atom):
                 return False
             groups.append((type(e), frozenset(e.args)))
         elif isinstance(e, sp.Pow) and e.exp.could_extract_minus_sign() and not e.base.is_Atom:
