@@ -348,16 +348,17 @@ def _derivatives(system: SymbolicSystem, names: Names, analytic: bool = True):
     derivatives are taken only when ``analytic`` (expr is None otherwise).
     """
     xs, ys = names.x, names.y
+    x_index = {x: j for j, x in enumerate(xs)}
+    y_index = {y: k for k, y in enumerate(ys)}
     entries = []
 
     def add(block, row, e):
+        # columns in index order, found from the expression's own symbols (not by testing every state)
         fs = e.free_symbols
-        for j, x in enumerate(xs):
-            if x in fs:
-                entries.append((block + "x", row, j, sp.diff(e, x) if analytic else None))
-        for k, y in enumerate(ys):
-            if y in fs:
-                entries.append((block + "y", row, k, sp.diff(e, y) if analytic else None))
+        for j in sorted(x_index[s] for s in fs if s in x_index):
+            entries.append((block + "x", row, j, sp.diff(e, xs[j]) if analytic else None))
+        for k in sorted(y_index[s] for s in fs if s in y_index):
+            entries.append((block + "y", row, k, sp.diff(e, ys[k]) if analytic else None))
 
     for i, (q, c) in enumerate(zip(system.net_heat, system.capacities)):
         add("F", i, names(q / c))
