@@ -205,7 +205,8 @@ def test_temperature_dependent_source_feedback():
     assert hot.T[0, 0] == pytest.approx(Ts, rel=1e-9)
 
 
-def test_event_switches_a_link_thermostat():
+@pytest.mark.parametrize("method", ["ROS34PW2", "BDF"])
+def test_event_switches_a_link_thermostat(method):
     # Constant heat P into a mass; the path to ambient (resistance R) opens when T reaches T_open.
     # Before: T = T0 + P t / C, so the event is at t* = C (T_open - T0) / P.
     # After:  T = T_inf + (T_open - T_inf) exp(-(t - t*)/(R C)) with T_inf = T_amb + P R.
@@ -218,7 +219,7 @@ def test_event_switches_a_link_thermostat():
     Tc = sp.Symbol("T_coolant", real=True)
     g.heat("radiator", "coolant", "ambient", is_open * (Tc - T_amb) / R)
     g.event("opens", Tc - T_open, {"thermostat_open": 1.0}, direction=+1)
-    r = simulate(compile_graph(g), None, 3000.0, start=T0, rtol=1e-10, atol=1e-10)
+    r = simulate(compile_graph(g), None, 3000.0, start=T0, rtol=1e-10, atol=1e-10, method=method)
     t_star = C * (T_open - T0) / P
     assert len(r.events) == 1
     assert r.events[0]["time_s"] == pytest.approx(t_star, rel=1e-8)

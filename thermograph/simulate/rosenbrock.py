@@ -250,17 +250,7 @@ def integrate(fun, jac, t0, t1, z0, algebra, rtol, atol, max_step, t_out, events
             f_new = fun(t_new, z_new)
             stats.nfev += 1
             dense = _hermite(t, hh, z, f, z_new, f_new)
-            hit = None
-            for k, ev in enumerate(events):
-                g_new = ev(t_new, z_new)
-                d = ev.direction
-                crosses = (g_old[k] < 0 <= g_new) if d > 0 else (g_old[k] > 0 >= g_new) if d < 0 else (
-                    g_old[k] * g_new <= 0 and g_old[k] != g_new)
-                if crosses and g_old[k] != 0:
-                    te = brentq(lambda tt: ev(tt, dense(tt)), t, t_new, xtol=1e-12, rtol=1e-14)
-                    if hit is None or te < hit[1]:
-                        hit = (k, te)
-                g_old[k] = g_new
+            hit = first_crossing(events, g_old, t, t_new, z_new, lambda: dense)
             t_emit = hit[1] if hit else t_new
             j = i_out
             while j < len(t_out) and t_out[j] <= t_emit:
@@ -285,6 +275,27 @@ def integrate(fun, jac, t0, t1, z0, algebra, rtol, atol, max_step, t_out, events
             t, z, f = t_new, z_new, f_new
     state.update(h=h, J=J, age=age)
     return None
+
+
+def first_crossing(events, g_old, t_old, t_new, z_new, dense_of):
+    """The first terminal event crossed in a step: (event index, time) or None; updates ``g_old``.
+
+    ``dense_of()`` gives the step's interpolant (made only when an event is crossed); the
+    crossing is located on it to 1e-12 s.
+    """
+    hit = None
+    for k, ev in enumerate(events):
+        g_new = ev(t_new, z_new)
+        d = ev.direction
+        crosses = (g_old[k] < 0 <= g_new) if d > 0 else (g_old[k] > 0 >= g_new) if d < 0 else (
+            g_old[k] * g_new <= 0 and g_old[k] != g_new)
+        if crosses and g_old[k] != 0:
+            dense = dense_of()
+            te = brentq(lambda tt: ev(tt, dense(tt)), t_old, t_new, xtol=1e-12, rtol=1e-14)
+            if hit is None or te < hit[1]:
+                hit = (k, te)
+        g_old[k] = g_new
+    return hit
 
 
 def _initial_step(la, z, f, rtol, atol, span):

@@ -20,7 +20,6 @@ import time as _time
 
 import numpy as np
 from scipy.integrate import BDF, LSODA, Radau
-from scipy.optimize import brentq
 
 from thermograph.errors import SimulationError, ThermographError
 from thermograph.simulate import rosenbrock
@@ -267,30 +266,23 @@ def _segment(fun, jac, t0, t1, z0, method, rtol, atol, max_step, t_out, events, 
             if solver.status == "failed":
                 raise _Stalled(solver.t, message)
             t_new = solver.t
-            dense = None
-            hit = None
-            for k, ev in enumerate(events):
-                g_new = ev(t_new, solver.y)
-                d = ev.direction
-                crosses = (g_old[k] < 0 <= g_new) if d > 0 else (g_old[k] > 0 >= g_new) if d < 0 else (
-                    g_old[k] * g_new <= 0 and g_old[k] != g_new)
-                if crosses and g_old[k] != 0:
-                    dense = dense or solver.dense_output()
-                    te = brentq(lambda tt: ev(tt, dense(tt)), solver.t_old, t_new, xtol=1e-12, rtol=1e-14)
-                    if hit is None or te < hit[1]:
-                        hit = (k, te)
-                g_old[k] = g_new
+            cache = {}
+
+            def dense_of():
+                if "d" not in cache:
+                    cache["d"] = solver.dense_output()
+                return cache["d"]
+            hit = rosenbrock.first_crossing(events, g_old, solver.t_old, t_new, solver.y, dense_of)
             t_stop = hit[1] if hit else t_new
             j = i_out
             while j < len(t_out) and t_out[j] <= t_stop:
                 j += 1
             if j > i_out:
-                dense = dense or solver.dense_output()
                 tt = t_out[i_out:j]
-                emit(tt, np.atleast_2d(dense(tt)).reshape(len(z0), -1) if len(tt) else None)
+                emit(tt, np.atleast_2d(dense_of()(tt)).reshape(len(z0), -1) if len(tt) else None)
                 i_out = j
             if hit:
-                ze = dense(hit[1])
+                ze = dense_of()(hit[1])
                 emit(np.array([hit[1]]), ze[:, None])
                 return hit[0], hit[1], ze
     finally:
