@@ -101,12 +101,17 @@ def nothing_to_share(expr, limit: int = 60) -> bool:
         if e in seen or len(seen) >= limit or not e.is_commutative:
             return False
         seen.add(e)
-        if isinstance(e, (sp.Add, sp.Mul)):
-            # opt_cse rewrites a signed sum or product as -1 times its negation unless that is an atom (-x)
-            if e.could_extract_minus_sign() and not (
-                    len(e.args) == 2 and e.args[0] is sp.S.NegativeOne and e.args[1].is_Atom):
+        if isinstance(e, sp.Add):
+            # opt_cse rewrites a sum with as many signed terms as others as -1 times its negation
+            signed = sum(1 for a in e.args if _signed(a))
+            if 2 * signed >= len(e.args):
                 return False
-            groups.append((type(e), frozenset(e.args)))
+            groups.append((sp.Add, frozenset(e.args)))
+        elif isinstance(e, sp.Mul):
+            # ... and a signed product the same way, unless its negation is an atom (-x)
+            if _signed(e) and not (len(e.args) == 2 and e.args[0] is sp.S.NegativeOne and e.args[1].is_Atom):
+                return False
+            groups.append((sp.Mul, frozenset(e.args)))
         elif isinstance(e, sp.Pow) and e.exp.could_extract_minus_sign() and not e.base.is_Atom:
             return False
         stack.extend(e.args)
@@ -115,3 +120,10 @@ def nothing_to_share(expr, limit: int = 60) -> bool:
             if kind is kind2 and len(args & args2) >= 2:
                 return False
     return True
+
+
+def _signed(e) -> bool:
+    """At least as often True as ``e.could_extract_minus_sign()`` and cheaper for a product (no negation built)."""
+    if isinstance(e, sp.Mul):
+        return e.args[0].is_Number and bool(e.args[0].is_extended_negative)
+    return isinstance(e, sp.Add) or e.could_extract_minus_sign()
