@@ -27,6 +27,8 @@ non-autonomous stages at ``t + c_i h`` (a W-method may ignore ``df/dt``).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy.optimize import brentq
 
@@ -121,9 +123,12 @@ class Dense:
 
     def rms(self, e):
         """Norm of a scaled error: the larger of the RMS over the temperatures and over the integrals."""
-        n = self.n
-        out = float(np.sqrt(np.mean(e[:n] ** 2)))
-        return max(out, float(np.sqrt(np.mean(e[n:] ** 2)))) if len(e) > n else out
+        n, ex = self.n, e[: self.n]
+        out = math.sqrt(float(ex @ ex) / n)  # dot products: np.mean costs ~5 us a call, twice a step
+        if len(e) > n:
+            eq = e[n:]
+            out = max(out, math.sqrt(float(eq @ eq) / len(eq)))
+        return out
 
 
 class Sparse(Dense):
@@ -257,9 +262,12 @@ def integrate(fun, jac, t0, t1, z0, algebra, rtol, atol, max_step, t_out, events
                 j += 1
             if j > i_out:
                 tt = np.asarray(t_out[i_out:j], dtype=float)
-                Z = dense(tt)
-                if tt[-1] == t_new:
-                    Z[:, -1] = z_new  # the step's own end value, not the interpolant's rounding of it
+                if len(tt) == 1 and tt[0] == t_new:
+                    Z = z_new[:, None]  # most steps end on an output time (a knot of a 1 Hz cycle)
+                else:
+                    Z = dense(tt)
+                    if tt[-1] == t_new:
+                        Z[:, -1] = z_new  # the step's own end value, not the interpolant's rounding of it
                 emit(tt, Z)
                 i_out = j
             stats.nsteps += 1

@@ -16,6 +16,7 @@
 
 from __future__ import annotations
 
+import math
 import time as _time
 
 import numpy as np
@@ -142,7 +143,8 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
                 tick["wall"] = now
                 progress(t, t_end)
         dz = model.rhs(t, z, inputs(t), s_cur)
-        if not np.all(np.isfinite(dz)):
+        # one sum is finite only if every derivative is (or they overflow together): the full test only then
+        if not math.isfinite(dz.sum()) and not np.all(np.isfinite(dz)):
             bad = [model.states[i] for i in np.flatnonzero(~np.isfinite(dz[: model.n]))]
             raise _Fault(t, bad, [model.quadrature_names[j] for j in np.flatnonzero(~np.isfinite(dz[model.n:]))])
         last_good["t"], last_good["x"], last_good["dx"] = t, z[: model.n].copy(), dz[: model.n].copy()
