@@ -9,7 +9,8 @@ already assigned (``codegen._Named``). Equal subexpressions have equal values, s
 code computes the same numbers; only the rounding of a sum or product may differ from
 sympy's rewritten form, and products that merely share some factors are not shared.
 The code generator uses it for the blocks the solver does not evaluate (observables,
-events, initial values): on VIPER it is ~10x cheaper than ``sympy.cse`` there.
+events, initial values): VIPER's 260 observables take 1 ms here, 100 ms in ``sympy.cse``.
+:func:`nothing_to_share` tells when ``sympy.cse`` would return a formula unchanged.
 """
 
 from __future__ import annotations
@@ -89,7 +90,7 @@ def nothing_to_share(expr, limit: int = 60) -> bool:
     power of a compound base has a negative exponent (``opt_cse`` would look at its
     reciprocal), and no two sums or two products have two arguments in common
     (``opt_cse`` would factor them out). Larger expressions are left to ``cse``.
-    Most parameter formulas (``pi*BORE**2/4``) pass; ``cse`` costs ~0.3 ms on each.
+    Most parameter formulas (``pi*BORE**2/4``) pass (312 of VIPER's 403); ``cse`` costs 0.1-0.3 ms on each.
     """
     seen: set = set()
     groups: list[tuple[type, frozenset]] = []
