@@ -42,7 +42,7 @@ FD_STEP = 1e-7
 
 
 class _Blocks:
-    """``J`` of the stacked system as per-variant blocks: Jxx (B, n, n) dense, Jqx as values (B, nnz)."""
+    """``J`` of the stacked system as per-variant blocks: Jxx (B, n, n) dense, Jqx as values (nnz, B)."""
 
     def __init__(self, xx, qx):
         self.xx, self.qx = xx, qx
@@ -51,20 +51,22 @@ class _Blocks:
 class _BlockAlgebra:
     """The linear algebra of :mod:`~thermograph.simulate.rosenbrock` block by block over ``B`` variants.
 
-    A stacked vector is ``(B, n + q)`` raveled: variant-major, temperatures first.
+    A stacked vector is ``(n + q, B)`` raveled: state-major, so that every row the
+    generated right-hand side reads or writes is contiguous (temperatures first).
     """
 
     def __init__(self, n, q, B, rows_q, cols_q, each: bool):
         self.n, self.q, self.B, self.cols_q, self.each = n, q, B, cols_q, each
-        # sums the (B, nnz) products Jqx[e] v[col e] into their rows
+        # sums the (nnz, B) products Jqx[e] v[col e] into their rows
         self.to_rows = sps.csr_matrix((np.ones(len(rows_q)), (np.arange(len(rows_q)), rows_q)),
                                       shape=(len(rows_q), q)).T.tocsr()
+        self.shape = (n + q, B)
 
     def jacobian(self, jac, t, z):
         return jac(t, z)
 
     def temperatures(self, nz):
-        return np.tile(np.arange(self.n + self.q) < self.n, self.B)
+        return np.repeat(np.arange(self.n + self.q) < self.n, self.B)
 
     def factor(self, J: _Blocks, gh):
         try:
@@ -74,35 +76,41 @@ class _BlockAlgebra:
                                   "path or with zero heat capacity?)") from None
 
     def _qx(self, J: _Blocks, vx):
-        return (self.to_rows @ (J.qx * vx[:, self.cols_q]).T).T
+        # vx (n, B) -> Jqx vx (q, B)
+        return self.to_rows @ (J.qx * vx[self.cols_q])
+
+    @staticmethod
+    def _blocks(M, v):
+        # per-variant products M[b] @ v[:, b] of (B, n, n) blocks with (n, B) columns
+        return np.matmul(M, v.T[:, :, None])[:, :, 0].T
 
     def stage(self, W_inv, J, r, comb, hJ):
         # as rosenbrock.Dense.stage, block by block
         n = self.n
-        r = r.reshape(self.B, n + self.q)
+        r = r.reshape(self.shape)
         k = np.empty_like(r)
-        rx = r[:, :n]
+        rx = r[:n]
         if comb is not None:
-            cx = comb.reshape(self.B, n + self.q)[:, :n]
-            rx = rx + hJ * np.matmul(J.xx, cx[:, :, None])[:, :, 0]
-        k[:, :n] = np.matmul(W_inv, rx[:, :, None])[:, :, 0]
+            cx = comb.reshape(self.shape)[:n]
+            rx = rx + hJ * self._blocks(J.xx, cx)
+        k[:n] = self._blocks(W_inv, rx)
         if self.q:
-            v = GAMMA * k[:, :n] if comb is None else cx + GAMMA * k[:, :n]
-            k[:, n:] = r[:, n:] + hJ * self._qx(J, v)
+            v = GAMMA * k[:n] if comb is None else cx + GAMMA * k[:n]
+            k[n:] = r[n:] + hJ * self._qx(J, v)
         return k.ravel()
 
     def scale(self, z, z_new, f, elapsed, rtol, atol):
         # as rosenbrock.Dense.scale, variant by variant
-        size = np.maximum(np.abs(z), np.abs(z_new)).reshape(self.B, self.n + self.q)
+        size = np.maximum(np.abs(z), np.abs(z_new)).reshape(self.shape)
         if self.q:
-            size[:, self.n:] = np.maximum(size[:, self.n:], np.abs(f.reshape(self.B, -1)[:, self.n:]) * elapsed)
+            size[self.n:] = np.maximum(size[self.n:], np.abs(f.reshape(self.shape)[self.n:]) * elapsed)
         return atol + rtol * size.ravel()
 
     def rms(self, e):
-        e = e.reshape(self.B, self.n + self.q)
-        per = np.sqrt(np.mean(e[:, : self.n] ** 2, axis=1))
+        e = e.reshape(self.shape)
+        per = np.sqrt(np.mean(e[: self.n] ** 2, axis=0))
         if self.q:
-            per = np.maximum(per, np.sqrt(np.mean(e[:, self.n:] ** 2, axis=1)))
+            per = np.maximum(per, np.sqrt(np.mean(e[self.n:] ** 2, axis=0)))
         return float(per.max() if self.each else np.sqrt(np.mean(per ** 2)))
 
 
@@ -261,8 +269,8 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
         for node, v in zip(model.initial_nodes, init):
             if node in model.states:
                 X0[model.states.index(node)] = v
-    z0 = np.concatenate([X0, np.zeros((q, B))]).T.ravel()
-    atol_vec = np.tile(np.concatenate([np.full(n, atol), np.full(q, integral_atol(atol))]), B)
+    z0 = np.concatenate([X0, np.zeros((q, B))]).ravel()
+    atol_vec = np.repeat(np.concatenate([np.full(n, atol), np.full(q, integral_atol(atol))]), B)
     solver_stats = SolverStats(method=f"{rosenbrock.METHOD} (batch)", rtol=rtol, atol=atol)
     colour, n_col, rows, cols = model._colouring()
     rows_x, cols_x = rows[rows < n], cols[rows < n]
@@ -281,18 +289,17 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
 
     def fun(t, z):
         u = inputs(t)
-        Z = z.reshape(B, n + q).T
-        d = model.rhs(t, Z, u, s0, P, K)[: n + q]
+        d = model.rhs(t, z.reshape(n + q, B), u, s0, P, K)[: n + q]
         if not np.all(np.isfinite(d)):
             bad = np.flatnonzero(~np.all(np.isfinite(d), axis=0))
             raise SimulationError(f"non-finite temperature derivatives in variant(s) {bad[:10].tolist()} "
                                   f"({variants[bad[0]]})", location=f"t = {t:.3f} s")
-        return np.ascontiguousarray(d.T).ravel()
+        return np.ascontiguousarray(d).ravel()
 
     def jac(t, z):
         # coloured forward differences of every variant in one evaluation: columns (B, colours + 1)
         u = inputs(t)
-        X = z.reshape(B, n + q)[:, :n].T
+        X = z.reshape(n + q, B)[:n]
         h = FD_STEP * np.maximum(np.abs(X), 1.0)
         Xp = np.repeat(X[:, :, None], n_col + 1, axis=2)
         Xp[np.arange(n), :, colour] += h
@@ -302,7 +309,7 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
         vals = (F[r_all, :, colour[c_all]] - F[r_all, :, n_col]) / h[c_all]
         Jxx = np.zeros((B, n, n))
         Jxx[:, rows_x, cols_x] = vals[: len(rows_x)].T
-        return _Blocks(Jxx, vals[len(rows_x):].T)
+        return _Blocks(Jxx, vals[len(rows_x):])
 
     t_out = np.arange(0.0, t_end + 0.5 * output_dt, output_dt)
     t_out = t_out[t_out <= t_end]
@@ -331,7 +338,7 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
     stats = {"nfev": solver_stats.nfev, "njev": solver_stats.njev, "nlu": solver_stats.nlu,
              "steps": solver_stats.nsteps, "rejected": solver_stats.nreject, "rtol": rtol, "atol": atol,
              "variants": B, "segments": solver_stats.segments}
-    Z = Zout.reshape(B, n + q, -1)
+    Z = Zout.reshape(n + q, B, -1).transpose(1, 0, 2)  # (B, n + q, times), a view: no copy of the 1.3 GB
     T, E = Z[:, :n], Z[:, n:]
     closure = _closure(model, P, T, E, u0, s0) if audit else np.full(B, np.nan)
     stats["wall_s"] = _time.perf_counter() - wall0
