@@ -5,7 +5,7 @@ and interpolated linearly, so the right-hand side has a kink wherever a slope
 changes (641 knots in the aNEDC). A multistep method carries its history across
 every kink and its error estimate trips on it: BDF takes ~2300 steps over the
 aNEDC whatever one evaluation costs. A one-step method restarted at each knot
-sees a smooth right-hand side within every step and takes ~750 steps for the
+sees a smooth right-hand side within every step and takes ~840 steps for the
 same cycle, more accurately than BDF at rtol 1e-6 (benchmarks/README.md).
 
 The method is ROS34PW2 of Rang and Angermann (2005): 4 stages, order 3, an
@@ -51,9 +51,10 @@ C = A.sum(axis=1)
 ORDER = 3
 
 #: Default tolerances: the step's error estimate is kept below atol + rtol |T| (K) in the
-#: root-mean-square over the temperatures, and likewise over the energy integrals (atol
-#: scaled to J by the caller). Measured on the VIPER aNEDC against a BDF run at 1e-9:
-#: max 0.014 K and 5e-6 relative in the energy integrals (BDF at its 1e-6 default: 0.11 K, 4e-5).
+#: root-mean-square over the temperatures, and likewise over the energy integrals (their atol
+#: in J from the caller, their size at least flow x elapsed time: Dense.scale). Measured on
+#: the VIPER aNEDC against a BDF run at 1e-9: max 0.05 K, energy integrals within 6e-6 of the
+#: largest (BDF at its 1e-6 default: 0.11 K, 4e-5).
 RTOL, ATOL = 1e-5, 1e-3
 
 #: Jacobian refreshed after this many accepted steps (or after two rejected steps in a row).
