@@ -335,3 +335,23 @@ def test_variant_equations_show_the_variant_values():
     # A_liner = 0.05 pi bore: 0.015708 m^2 at bore 0.1 m, 0.0137445 m^2 at 0.0875 m
     assert "A_liner = 0.05*pi*bore = 0.015708 m^2" in balance_text(variant.system, "liner")
     assert "A_liner = 0.05*pi*bore = 0.0137445 m^2" in balance_text(model.system, "liner")
+
+
+def test_capacity_may_call_a_correlation():
+    # a well-mixed coolant whose heat capacity follows its density at its own temperature: the C: observable
+    # (read by the energy audit) is compiled like the balance (the call expanded), it used to be left as a call
+    from thermograph.physics import registry
+    g = EngineGraph("coolant_mass")
+    g.input("T_amb")
+    g.boundary("ambient", sp.Symbol("T_amb", **R_))
+    T = sp.Symbol("T_jacket", **R_)
+    g.fluid("jacket", registry.call("coolant_density", T) * 0.004 * 3500.0, 3500.0)
+    g.convection("radiator", "jacket", "ambient", area=0.2, h=50.0)
+    m = compile_graph(g, use_cache=False)
+    x = np.array([350.0])
+    C_expected = float(registry.expand(registry.call("coolant_density", sp.Float(350.0)))) * 0.004 * 3500.0
+    assert float(m.observe(0.0, x, np.array([293.15]), np.zeros(0))["C:jacket"]) == pytest.approx(C_expected,
+                                                                                                rel=1e-12)
+    # dT/dt = h A (T_amb - T) / C(T)
+    d = m.rhs(0.0, np.concatenate([x, np.zeros(m.q)]), np.array([293.15]), np.zeros(0))
+    assert d[0] == pytest.approx(50.0 * 0.2 * (293.15 - 350.0) / C_expected, rel=1e-12)

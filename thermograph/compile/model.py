@@ -414,8 +414,9 @@ def compile_graph(graph: EngineGraph, use_cache: bool = True, analytic_jacobian:
             return CompiledModel(graph, source, meta, p_base, info)
     system = build_system(graph)
     timings["equations"] = time.perf_counter() - t0
-    for name in graph.state_nodes():
-        system.observables[f"C:{name.name}"] = name.capacity
+    for name, capacity in zip(system.states, system.capacities):
+        # as in the balances: boundary temperatures replaced, correlation calls expanded (a capacity may call one)
+        system.observables[f"C:{name}"] = capacity
     inputs = list(graph.inputs)
     switches = list(graph.switches)
     events = list(graph.events.values())
