@@ -293,7 +293,13 @@ class _Hoist:
         return self._replace(sp.sympify(expr))
 
 
-def _rhs_plan(system: SymbolicSystem, names: Names, hoist: _Hoist):
+def _rates(system: SymbolicSystem, names: Names) -> list[sp.Expr]:
+    """dT/dt of every state node, ``net heat / capacity`` [K/s] (built once: with a numeric capacity the
+    division multiplies every term of the sum)."""
+    return [names(q / c) for q, c in zip(system.net_heat, system.capacities)]
+
+
+def _rhs_plan(system: SymbolicSystem, names: Names, hoist: _Hoist, rates: list[sp.Expr]):
     """Algebraic solve steps and state derivatives of the right-hand side, parameter constants hoisted."""
     alg = []
     for k, a in enumerate(system.algebraic):
@@ -303,7 +309,7 @@ def _rhs_plan(system: SymbolicSystem, names: Names, hoist: _Hoist):
         R = names(a.residual)
         dR = sp.diff(R, a.symbol)
         alg.append((k, hoist(names(a.guess)), (hoist(R), hoist(dR))))
-    ders = [hoist(names(q / c)) for q, c in zip(system.net_heat, system.capacities)]
+    ders = [hoist(r) for r in rates]
     ders += [hoist(names(e)) for e in system.quadratures.values()]
     return alg, ders
 
@@ -341,7 +347,7 @@ def _rhs_body(w: _Writer, alg, ders, scalar: bool):
 
 
 
-def _derivatives(system: SymbolicSystem, names: Names, analytic: bool = True):
+def _derivatives(system: SymbolicSystem, names: Names, rates: list[sp.Expr], analytic: bool = True):
     """Sparse Jacobian blocks: (block, row, col, expr) for every structural non-zero.
 
     The structure comes from the free symbols alone (cheap); the symbolic
@@ -360,8 +366,8 @@ def _derivatives(system: SymbolicSystem, names: Names, analytic: bool = True):
         for k in sorted(y_index[s] for s in fs if s in y_index):
             entries.append((block + "y", row, k, sp.diff(e, ys[k]) if analytic else None))
 
-    for i, (q, c) in enumerate(zip(system.net_heat, system.capacities)):
-        add("F", i, names(q / c))
+    for i, r in enumerate(rates):
+        add("F", i, r)
     for k, a in enumerate(system.algebraic):
         add("G", k, ys[k] - names(a.explicit) if a.explicit is not None else names(a.residual))
     for q, expr in enumerate(system.quadratures.values()):
@@ -404,7 +410,8 @@ def generate(system: SymbolicSystem, params: list[str], derived: dict[str, sp.Ex
 
     # parameter-only subexpressions are computed once per parameter vector (``constants``), not per call
     hoist = _Hoist(names.params)
-    alg, ders = _rhs_plan(system, names, hoist)
+    rates = _rates(system, names)
+    alg, ders = _rhs_plan(system, names, hoist, rates)
     n_q = len(system.quadratures)
     w.emit("def constants(p):", 0)
     w.emit("_shape = numpy.shape(p[0]) if len(p) else ()")
@@ -444,7 +451,7 @@ def generate(system: SymbolicSystem, params: list[str], derived: dict[str, sp.Ex
     w.emit("return v if v != v else (0.5 if v == 0 else (1.0 if v > 0 else 0.0))")
     w.emit("", 0)
 
-    entries = _derivatives(system, names, analytic_jacobian)
+    entries = _derivatives(system, names, rates, analytic_jacobian)
     w.emit("def jacobian_values(t, x, y, p, u, s):", 0)
     w.emit("_shape = _shape_of(t, x)")
     _header(w, names, with_y=True)
