@@ -313,12 +313,12 @@ def table(res: dict) -> str:
         ("NumPy reference vs thermograph, RHS at one state", "max relative difference "
          + _g(r, "reference_anedc", "rhs_rel_dev", "{:.1e}"), "same equations"),
         ("NumPy reference vs thermograph, temperatures", "max abs dT "
-         + _g(r, "reference_warmup", "max_dT_K", "{:.3f}", " K") + " (warm-up), "
+         + _g(r, "reference_warmup", "max_dT_K", "{:.1e}", " K") + " (warm-up), "
          + _g(r, "reference_anedc", "max_dT_K", "{:.3f}", " K") + " (aNEDC), both BDF rtol 1e-6", ""),
         ("ratio thermograph / reference, per RHS evaluation",
          _g(r, "reference_anedc", "rhs_ratio", "{:.2f}")
          + f" ({_g(r, 'reference_anedc', 'rhs_us_thermograph', '{:.0f}')}"
-         f" vs {_g(r, 'reference_anedc', 'rhs_us_reference', '{:.0f}')} us)", "<= 1.5"),
+         f" vs {_g(r, 'reference_anedc', 'rhs_us_reference', '{:.0f}')} us)", "(reported; the goal is per cycle)"),
         ("ratio thermograph / reference, per aNEDC, both with scipy's BDF",
          _g(r, "reference_anedc", "cycle_ratio", "{:.2f}") + f" ({_g(r, 'reference_anedc', 'cycle_s_thermograph')}"
          f" vs {_g(r, 'reference_anedc', 'cycle_s_reference')} s)", "<= 1.5"),
@@ -339,8 +339,12 @@ def table(res: dict) -> str:
     rows.append(("batch of 100, every variant within tolerance (tolerance='each')",
                  _g(r, "batch_100_each", "seconds", unit=" s") + f", {_g(r, 'batch_100_each', 'steps', '{}')} steps",
                  ""))
-    rows.append(("multi-cylinder VIPER", _g(r, "multi_cylinder", "seconds", unit=" s")
-                 if "error" not in r.get("multi_cylinder", {}) else "not run: " + r["multi_cylinder"]["error"], ""))
+    mc = r.get("multi_cylinder", {})
+    rows.append((f"multi-cylinder VIPER ({_g(r, 'multi_cylinder', 'states', '{}')} states), aNEDC from cold",
+                 _g(r, "multi_cylinder", "seconds", unit=" s") + f", {_g(r, 'multi_cylinder', 'nfev', '{}')} "
+                 f"evaluations, {_g(r, 'multi_cylinder', 'rhs_us', '{:.0f}')} us per RHS; compile "
+                 f"{_g(r, 'multi_cylinder', 'compile_s', unit=' s')}"
+                 if "error" not in mc else "not run: " + mc["error"], ""))
     for n in (100, 500, 2000):
         name = f"synthetic_{n}"
         rows.append((f"synthetic {n}-state network, 1000 s", _g(r, name, "seconds", unit=" s")
