@@ -135,3 +135,4 @@ def test_nothing_to_share_declines_what_cse_would_change():
     assert not nothing_to_share(a * b * c + a * b * d)  # two products share a*b
     assert not nothing_to_share(-a - b - c)            # cse pulls the sign out of the sum
     assert not nothing_to_share(c / (a + b) ** 2)      # cse looks at (a + b)**2
+    assert not nothing_to_share(sp.exp(a**-2) + sp.exp(a**2))  # ... and at a**2 (found by hypothesis)

@@ -87,7 +87,7 @@ def nothing_to_share(expr, limit: int = 60) -> bool:
 
     Conservative (a False only costs the call of ``cse``): no subexpression occurs twice,
     no sum or product carries a sign that ``cse``'s ``opt_cse`` pass would pull out, no
-    power of a compound base has a negative exponent (``opt_cse`` would look at its
+    power has a negative exponent other than ``x**-1`` (``opt_cse`` would look at its
     reciprocal), and no two sums or two products have two arguments in common
     (``opt_cse`` would factor them out). Larger expressions are left to ``cse``.
     Most parameter formulas (``pi*BORE**2/4``) pass (312 of VIPER's 403); ``cse`` costs 0.1-0.3 ms on each.
@@ -113,8 +113,8 @@ def nothing_to_share(expr, limit: int = 60) -> bool:
             if _signed(e) and not (len(e.args) == 2 and e.args[0] is sp.S.NegativeOne and e.args[1].is_Atom):
                 return False
             groups.append((sp.Mul, frozenset(e.args)))
-        elif isinstance(e, sp.Pow) and e.exp.could_extract_minus_sign() and not e.base.is_Atom:
-            return False
+        elif isinstance(e, sp.Pow) and e.exp.could_extract_minus_sign() and not (e.exp == -1 and e.base.is_Atom):
+            return False  # opt_cse looks at base**-exp, which may occur elsewhere (exp(x**-2) + exp(x**2))
         stack.extend(e.args)
     for i, (kind, args) in enumerate(groups):
         for kind2, args2 in groups[i + 1:]:
