@@ -184,24 +184,21 @@ def test_ctrl_c_while_simulating_writes_nothing(tmp_path, capsys, monkeypatch):
     assert not out.exists() or list(out.iterdir()) == []
 
 
-def test_diagnose_passes_force_through(tmp_path, capsys, monkeypatch):
+def test_diagnose_passes_force_and_the_scheduler_through(tmp_path, capsys, monkeypatch):
     import thermograph.validate.commands as commands
     calls = []
 
-    def with_force(graph, source, measurements, out, apply=None, cycle=None, start=None, quiet=False, force=False):
-        calls.append(force)
+    def record(graph, source, measurements, out, apply=None, cycle=None, start=None, quiet=False, force=False,
+               scheduler=None, n_workers=2):
+        calls.append((force, scheduler, n_workers))
         return 0
-    monkeypatch.setattr(commands, "run_diagnose", with_force)
+    monkeypatch.setattr(commands, "run_diagnose", record)
     engine = str(workbook(tmp_path))
-    assert run_cli(["diagnose", engine, "--measurements", "m.csv", "--apply", "1", "--force"], capsys)[0] == 0
-    assert run_cli(["diagnose", engine, "--measurements", "m.csv", "--apply", "1"], capsys)[0] == 0
-    assert calls == [True, False]
-
-    def without_force(graph, source, measurements, out, apply=None, cycle=None, start=None, quiet=False):
-        return 0
-    monkeypatch.setattr(commands, "run_diagnose", without_force)
-    code, err = run_cli(["diagnose", engine, "--measurements", "m.csv", "--apply", "1", "--force"], capsys)
-    assert_user_error(code, err, r"^--force is not supported by diagnose in this version")
+    base = ["diagnose", engine, "--measurements", "m.csv", "--apply", "1"]
+    for extra in (["--force"], [], ["--serial"], ["--scheduler", "tcp://10.0.0.1:8786", "--workers", "3"]):
+        assert run_cli(base + extra, capsys)[0] == 0
+    # a local Dask cluster by default (issue 8), --serial for none, an address for an existing one
+    assert calls == [(True, "local", 2), (False, "local", 2), (False, "serial", 2), (False, "tcp://10.0.0.1:8786", 3)]
 
 
 def test_the_patched_workbook_never_overwrites(tmp_path, run):
