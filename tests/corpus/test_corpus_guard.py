@@ -102,6 +102,19 @@ def test_strict_mode_trips_on_a_negative_mass_flow():
         simulate(compile_graph(g), sched, 60.0, start=293.15)
 
 
+def test_strict_mode_trips_on_an_output_that_is_not_finite():
+    # an output (it heats nothing) that is the log of a quantity reaching zero at 50 s: the run integrates,
+    # the reports would show nan, so the guard names it and the time it goes wrong
+    import sympy as sp
+    g = _mass()
+    T = sp.Symbol("T_mass", real=True)
+    g.signal("log_margin", sp.log(sp.Max(0, 340.0 - T)), "-")
+    m = compile_graph(g)
+    with pytest.raises(SimulationError, match=r"physical bound violated: output log_margin is not finite from "
+                                              r"t = \d+\.\d s"):
+        simulate(m, None, 2000.0, start=293.15)
+
+
 def test_a_nan_closure_does_not_close():
     assert not guard.GuardReport(float("nan")).closes
 

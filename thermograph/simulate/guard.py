@@ -7,7 +7,8 @@
   :data:`~thermograph.simulate.audit.CLOSURE_TOLERANCE` (1e-6) of the throughput;
 - no node temperature leaves :data:`~thermograph.simulate.results.T_MIN` -
   :data:`~thermograph.simulate.results.T_MAX` (150-1500 K: below any engine
-  ambient, above any metal of the engine), and no mass flow is negative.
+  ambient, above any metal of the engine), no mass flow is negative and every
+  output is finite (a NaN in an FMEP or a heat flow would reach the reports).
 
 The outcome is kept on the result (``result.guard``, ``Result.summary()["guard"]``);
 the reports show the closure and the bounds from ``summary.json``. Under the

@@ -58,9 +58,18 @@ class Result:
             if len(self.time) == 0:
                 self._obs = {}
             else:
-                self._obs = {k: np.broadcast_to(v, self.time.shape).astype(float)
-                             for k, v in self.model.observe(self.time, self.T, self.U, self.S).items()}
+                # the vectorised code reaches its limits through inf arithmetic at edge points (engine stopped:
+                # the log of a zero jet Reynolds number); a value that stays non-finite is named by
+                # :meth:`non_finite`, not by a RuntimeWarning pointing into generated code
+                with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+                    obs = self.model.observe(self.time, self.T, self.U, self.S)
+                self._obs = {k: np.broadcast_to(v, self.time.shape).astype(float) for k, v in obs.items()}
         return self._obs
+
+    def non_finite(self) -> dict[str, float]:
+        """Observables that are not finite somewhere: name -> first time [s]."""
+        return {k: float(self.time[np.flatnonzero(~np.isfinite(v))[0]])
+                for k, v in self.observables.items() if not np.all(np.isfinite(v))}
 
     def temperature(self, node: str) -> np.ndarray:
         """Temperature of any node [K] over time."""
@@ -100,8 +109,8 @@ class Result:
         return {k[2:]: float(v[-1] - KELVIN) for k, v in self.observables.items() if k.startswith("T:")}
 
     def bound_violations(self) -> list[str]:
-        """Temperatures outside 150-1500 K and negative mass flows, named."""
-        out = []
+        """Temperatures outside 150-1500 K, negative mass flows and non-finite outputs, named."""
+        out = [f"output {k} is not finite from t = {t0:.1f} s" for k, t0 in self.non_finite().items()]
         for k, v in self.observables.items():
             if k.startswith("T:") and len(v) and (np.nanmin(v) < T_MIN or np.nanmax(v) > T_MAX):
                 i = int(np.argmax((v < T_MIN) | (v > T_MAX)))
