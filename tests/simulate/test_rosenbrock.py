@@ -41,11 +41,12 @@ def test_third_order_convergence():
         assert 2 ** 2.7 < coarse / fine < 2 ** 3.3
 
 
-@pytest.mark.parametrize("factor", [0.6, 1.5])
+@pytest.mark.parametrize("factor", [0.5, 0.6, 1.5, 2.0])
 def test_order_holds_with_a_wrong_jacobian(monkeypatch, factor):
-    # a W-method keeps its order for any matrix in place of the Jacobian: with 0.6 J or 1.5 J the error
+    # a W-method keeps its order for any matrix in place of the Jacobian: with 0.5-2 J (the range the stepper
+    # uses when it keeps an inverted matrix for steps up to 2x longer or shorter than its own) the error
     # still falls as h^3 (a classical Rosenbrock method would drop to order 1 or 2), which is why one
-    # Jacobian can serve 30 steps
+    # Jacobian can serve 60 steps
     m = compile_graph(_lump())
     real = m.jacobian
     monkeypatch.setattr(m, "jacobian", lambda *a, **k: factor * real(*a, **k))

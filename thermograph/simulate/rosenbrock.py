@@ -58,11 +58,12 @@ ORDER = 3
 RTOL, ATOL = 1e-5, 1e-3
 
 #: Jacobian refreshed after this many accepted steps (or after two rejected steps in a row).
-JACOBIAN_AGE = 30
+JACOBIAN_AGE = 60
 #: The inverted iteration matrix is kept while the step stays within this factor of the one it was
 #: made for (as a W-method with the Jacobian scaled by their ratio); a batch of 1000 VIPER variants
-#: spends ~30 ms on each block inversion.
-REUSE = 1.5
+#: spends ~20 ms on each block inversion. Measured on the VIPER aNEDC (age 30 and 1.5 before): 25
+#: Jacobians and 168 inversions instead of 36 and 208, max 0.039 K from a BDF run at 1e-9 (0.052 K).
+REUSE = 2.0
 
 _SAFETY, _GROW, _SHRINK = 0.9, 3.0, 0.2
 
