@@ -600,8 +600,12 @@ class Inputs:
         return out
 
 
-def run(ref, schedule, t_end, x0, rtol=1e-6, atol=1e-6, t_eval=None):
+def run(ref, schedule, t_end, x0, rtol=1e-6, atol=1e-6, t_eval=None, method="BDF"):
     """Integrate the reference with scipy's BDF from temperatures ``x0`` [K]; temperatures at ``t_eval`` [s].
+
+    ``method="ROS34PW2"``: thermograph's own stepper instead (``thermograph.simulate.rosenbrock``,
+    the same knots of the inputs and the same tolerances as thermograph's default run), for a
+    like-for-like comparison with thermograph's default.
 
     As thermograph's ``simulate``: one BDF segment between the schedule's breakpoints,
     the energy integrals (with ``ref.audit``) with ``atol`` times 1e3 J. The Jacobian
@@ -632,8 +636,10 @@ def run(ref, schedule, t_end, x0, rtol=1e-6, atol=1e-6, t_eval=None):
         stats["nfev_jacobian"] += n + 1
         return J
 
-    atol_vec = atol * np.concatenate([np.ones(n), np.full(q, 1e3)])
     t_eval = np.asarray(t_eval if t_eval is not None else [t_end], dtype=float)
+    if method == "ROS34PW2":
+        return _run_rosenbrock(fun, jac, schedule, ref, t_end, x0, n, q, rtol, atol, t_eval, stats)
+    atol_vec = atol * np.concatenate([np.ones(n), np.full(q, 1e3)])
     stops = np.concatenate([[0.0], schedule.breakpoints(ref.inputs, 0.0, t_end), [t_end]])
     z = np.concatenate([np.asarray(x0, dtype=float), np.zeros(q)])
     out, i = [], 0
@@ -656,6 +662,21 @@ def run(ref, schedule, t_end, x0, rtol=1e-6, atol=1e-6, t_eval=None):
         stats["nfev"] += sol.nfev
         stats["njev"] += sol.njev
         z = sol.y
+    return np.concatenate(out, axis=1), stats
+
+
+def _run_rosenbrock(fun, jac, schedule, ref, t_end, x0, n, q, rtol, atol, t_eval, stats):
+    from thermograph.simulate import rosenbrock
+    from thermograph.simulate.results import SolverStats
+    from thermograph.simulate.run import integral_atol
+    track = schedule.track(ref.inputs, [ref.g.inputs[i].nominal for i in ref.inputs], 0.0, t_end)
+    atol_vec = np.concatenate([np.full(n, atol), np.full(q, integral_atol(atol))])
+    z = np.concatenate([np.asarray(x0, dtype=float), np.zeros(q)])
+    out = [z[:n, None].copy()] if t_eval[0] == 0.0 else []
+    st = SolverStats(method=rosenbrock.METHOD, rtol=rtol, atol=atol)
+    rosenbrock.integrate(fun, jac, 0.0, t_end, z, rosenbrock.Dense(n), rtol, atol_vec, np.inf,
+                         t_eval[t_eval > 0.0], [], st, lambda tt, Z: out.append(Z[:n]), knots=track.interior())
+    stats.update(nfev=st.nfev, njev=st.njev, steps=st.nsteps)
     return np.concatenate(out, axis=1), stats
 
 
@@ -796,6 +817,23 @@ def check(spec="fixed:2000:30:1500", rtol=1e-6, quiet=False, lambdified=False, r
         Tref_t, st_t = run(ref_t, sched, t_end, x0, rtol=rtol, atol=rtol, t_eval=t_eval)
         walls["reft"].append(time.perf_counter() - t)
     tg_cycle, ref_cycle, reft_cycle = (float(np.median(walls[k])) for k in ("tg", "ref", "reft"))
+    # like for like with thermograph's default: both on its Rosenbrock-W stepper at its default tolerances
+    ros = {"tg": [], "ref": []}
+    if not lambdified:
+        for _ in range(max(1, repeat)):
+            t = time.perf_counter()
+            r_ros = simulate(m, sched, t_end, start="cold", t_eval=t_eval)
+            ros["tg"].append(time.perf_counter() - t)
+            t = time.perf_counter()
+            T_ros, _ = run(ref, sched, t_end, x0, rtol=r_ros.stats.rtol, atol=r_ros.stats.atol, t_eval=t_eval,
+                           method="ROS34PW2")
+            ros["ref"].append(time.perf_counter() - t)
+        extra_ros = {"cycle_s_thermograph_default": float(np.median(ros["tg"])),
+                     "cycle_s_reference_default": float(np.median(ros["ref"])),
+                     "cycle_ratio_default": float(np.median(ros["tg"]) / np.median(ros["ref"])),
+                     "max_dT_K_default": float(np.max(np.abs(T_ros - r_ros.T)))}
+    else:
+        extra_ros = {}
     load1 = os.getloadavg()
     extra = {}
     if tight:
@@ -821,7 +859,7 @@ def check(spec="fixed:2000:30:1500", rtol=1e-6, quiet=False, lambdified=False, r
            "nfev_reference_temperatures_only": int(st_t["nfev"]),
            "njev_reference_temperatures_only": int(st_t["njev"]),
            "reference_setup_s": setup, "load_before": [round(v, 2) for v in load0],
-           "load_after": [round(v, 2) for v in load1], **extra}
+           "load_after": [round(v, 2) for v in load1], **extra_ros, **extra}
     if not quiet:
         print("  ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in out.items()))
     return out

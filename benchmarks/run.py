@@ -322,6 +322,11 @@ def table(res: dict) -> str:
         ("ratio thermograph / reference, per aNEDC, both with scipy's BDF",
          _g(r, "reference_anedc", "cycle_ratio", "{:.2f}") + f" ({_g(r, 'reference_anedc', 'cycle_s_thermograph')}"
          f" vs {_g(r, 'reference_anedc', 'cycle_s_reference')} s)", "<= 1.5"),
+        ("ratio thermograph / reference, per aNEDC, both on thermograph's default stepper",
+         _g(r, "reference_anedc", "cycle_ratio_default", "{:.2f}")
+         + f" ({_g(r, 'reference_anedc', 'cycle_s_thermograph_default')}"
+         f" vs {_g(r, 'reference_anedc', 'cycle_s_reference_default')} s; temperatures within "
+         f"{_g(r, 'reference_anedc', 'max_dT_K_default', '{:.1e}')} K)", "<= 1.5"),
         ("ratio thermograph (its default stepper) / reference (BDF), per aNEDC",
          _ratio(r, ("anedc_viper", "seconds"), ("reference_anedc", "cycle_s_reference")), ""),
     ]
