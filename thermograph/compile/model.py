@@ -191,10 +191,9 @@ class CompiledModel:
             if p is None and np.ndim(z) == 1 and self._p_list is not None:
                 try:
                     # one state vector: the generated plain-Python version, on floats
-                    out = self._mod.rhs_scalar(float(t), np.asarray(z[: self.n], dtype=float).tolist(),
-                                               self._p_list, np.asarray(u, dtype=float).tolist(),
-                                               np.asarray(s, dtype=float).tolist(), self._k_list)
-                    return np.array(out, dtype=float)
+                    out = self._mod.rhs_scalar(float(t), np.asarray(z[: self.n]).tolist(), self._p_list,
+                                               np.asarray(u).tolist(), np.asarray(s).tolist(), self._k_list)
+                    return np.array(out)
                 except self._mod.FilmNotConverged:
                     raise
                 except (ArithmeticError, ValueError, TypeError):

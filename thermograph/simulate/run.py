@@ -128,10 +128,11 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
     names, nominal = model.inputs, model.input_nominal
     track = schedule.track(names, nominal, 0.0, t_end)
     seg = {"end": t_end}
+    affine = track.affine
 
     def inputs(t):
         # a segment ends at a jump of a step input: its last stages see the value before the jump
-        return track(t, left=track.affine and t >= seg["end"])
+        return track(t, left=affine and t >= seg["end"])
     stats = SolverStats(method=method, rtol=rtol, atol=atol)
     last_good = {"t": 0.0, "x": x0.copy(), "dx": np.zeros(model.n)}
     tick = {"wall": 0.0}
@@ -147,7 +148,8 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
         if not math.isfinite(dz.sum()) and not np.all(np.isfinite(dz)):
             bad = [model.states[i] for i in np.flatnonzero(~np.isfinite(dz[: model.n]))]
             raise _Fault(t, bad, [model.quadrature_names[j] for j in np.flatnonzero(~np.isfinite(dz[model.n:]))])
-        last_good["t"], last_good["x"], last_good["dx"] = t, z[: model.n].copy(), dz[: model.n].copy()
+        # views, not copies (the steppers make new arrays): read only to word an error
+        last_good["t"], last_good["x"], last_good["dx"] = t, z[: model.n], dz[: model.n]
         return dz
 
     def jac(t, z):
