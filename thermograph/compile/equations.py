@@ -74,6 +74,13 @@ class SymbolicSystem:
 _EXPANDED: dict = {}
 
 
+def _expanded_call(e):
+    """A correlation call (also one without arguments) expanded, or None for anything else."""
+    if isinstance(e, AppliedUndef) and e.func.__name__ in registry.CORRELATIONS:
+        return _expand_call(e)
+    return None
+
+
 def _expand_call(app) -> sp.Expr:
     hit = _EXPANDED.get(app)
     if hit is None:
@@ -100,30 +107,25 @@ class _Rewriter:
 
     def replace(self, e) -> sp.Expr:
         """``e`` with the rule's symbols replaced (like ``e.xreplace(rule)``)."""
-        out = self._replaced.get(e)
-        if out is None:
-            if e in self.rule:
-                out = self.rule[e]
-            elif not e.args:
-                out = e
-            else:
-                args = [self.replace(a) for a in e.args]
-                out = e.func(*args) if any(a is not b for a, b in zip(args, e.args)) else e
-            self._replaced[e] = out
-        return out
+        return self._map(e, self._replaced, self.rule.get)
 
     def expand(self, e) -> sp.Expr:
         """Correlation calls (``vogel(T_film)``) expanded into the physics functions' expressions."""
-        out = self._expanded.get(e)
+        return self._map(e, self._expanded, _expanded_call)
+
+    def _map(self, e, memo: dict, leaf) -> sp.Expr:
+        """``e`` rebuilt bottom-up with ``leaf(sub)`` wherever it is not None, each subtree once (``memo``);
+        a node whose arguments come back unchanged is kept as it is."""
+        out = memo.get(e)
         if out is None:
-            if isinstance(e, AppliedUndef) and e.func.__name__ in registry.CORRELATIONS:
-                out = _expand_call(e)  # (also a call without arguments)
-            elif not e.args:
-                out = e
-            else:
-                args = [self.expand(a) for a in e.args]
-                out = e.func(*args) if any(a is not b for a, b in zip(args, e.args)) else e
-            self._expanded[e] = out
+            out = leaf(e)
+            if out is None:
+                if not e.args:
+                    out = e
+                else:
+                    args = [self._map(a, memo, leaf) for a in e.args]
+                    out = e.func(*args) if any(a is not b for a, b in zip(args, e.args)) else e
+            memo[e] = out
         return out
 
     def __call__(self, e) -> sp.Expr:
