@@ -13,6 +13,12 @@ REFERENCE: dict[tuple[str, str], tuple[float | None, tuple | None, str]] = {
     ("hot-vs-cold", "cold-start fuel"): (0.72, (0.72 * 0.95, 0.72 * 1.05), "Section 6.3.2: 0.72 kg"),
     ("hot-vs-cold", "hot-start fuel"): (0.69, (0.69 * 0.95, 0.69 * 1.05), "Section 6.3.2: 0.69 kg"),
     ("hot-vs-cold", "cold-start penalty"): (4.5, (3.5, 5.5), "Sections 6.3.2, 6.5, 7.1: 4.5 % (4.4 % in 6.3.2)"),
+    # not stated as such: derived from Section 6.3.3 (96 kJ is 1 % of W_f + W_b + W_p and 7 % of W_f, Eq. 6.12)
+    # and the 4.4 % of Section 6.3.2; no band (they show where the model's friction differs, see issue 5)
+    ("hot-vs-cold", "friction work, cold start"): (1370.0, None, "derived, Section 6.3.3: 96 kJ = 7 % of W_f"),
+    ("hot-vs-cold", "extra friction work of the cold start"):
+        (420.0, None, "derived, Sections 6.3.2-6.3.3: 4.4 % of W_f + W_b + W_p = 9.6 MJ (Eq. 6.12)"),
+    ("hot-vs-cold", "friction work, hot start"): (950.0, None, "derived: 1.37 MJ less 0.42 MJ"),
     ("friction-fuel", "friction saving for 1 % fuel, share of cycle friction work"):
         (7.0, (5.0, 9.0), "Section 6.3.3, Eq. 6.12: 7 %"),
     ("friction-fuel", "friction saving for 1 % fuel"): (96.0, None, "Section 6.3.3: 96 kJ"),
