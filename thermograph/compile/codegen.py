@@ -22,14 +22,14 @@ from thermograph.compile.equations import SymbolicSystem
 from thermograph.compile.subexpressions import Block, nothing_to_share
 
 #: Bump when the generated code changes shape: it invalidates cached models.
-CODEGEN_VERSION = 9
+CODEGEN_VERSION = 10
 
 NEWTON_MAX_ITER = 50
 NEWTON_TOL = 1e-9        # K
 NEWTON_MAX_STEP = 50.0   # K, damping of the first iterations from a poor guess
 
 
-_INTERNAL = re.compile(r"^(c\d+_\d+|k_\d+|[xypus]_\d+|t)$")
+_INTERNAL = re.compile(r"^(c\d+_\d+|[kv]_\d+|[xypus]_\d+|t)$")
 
 
 def _print_symbol(printer, expr):
@@ -237,6 +237,37 @@ def _header(w: _Writer, names: Names, with_y: bool):
     w.unpack("s", "s", names.n_s)
 
 
+def _only_used(lines: list[str], prefixes) -> list[str]:
+    """``lines`` of one function with its unpacking of ``p`` and ``k`` cut to the names the body uses.
+
+    A call's frame holds every local, and the plain-Python right-hand side unpacked all 527 VIPER
+    parameters (it uses about 150). Measured on the VIPER aNEDC: with the hoisting of
+    :meth:`_Hoist._grouped` and :class:`_InputHoist` (296 constants, ~90 input terms) the function
+    alone ran 22 % faster on the recorded calls but the whole run 15 % slower, and with the frame
+    cut to the names used (711 locals) the run is 6 % faster than without either; CPython places
+    frames on a chunked stack, and the large frame is the likely cost.
+    """
+    body = "\n".join(lines[1:])
+    out = []
+    for line in lines:
+        head = line.strip()
+        for pre in prefixes:
+            if head.startswith(f"{pre}_0") and head.endswith(f" = {pre}"):
+                used = sorted({int(m) for m in re.findall(rf"\b{pre}_(\d+)\b", body.replace(head, ""))})
+                indent = line[: len(line) - len(line.lstrip())]
+                if not used:
+                    line = None
+                elif len(used) == 1:
+                    line = f"{indent}{pre}_{used[0]} = {pre}[{used[0]}]"
+                else:
+                    line = (f"{indent}{', '.join(f'{pre}_{i}' for i in used)} = "
+                            f"_operator.itemgetter({', '.join(map(str, used))})({pre})")
+                break
+        if line is not None:
+            out.append(line)
+    return out
+
+
 def _stack(w: _Writer, name: str, values: list[str], indent: int = 1):
     w.emit(f"{name} = numpy.empty(({len(values)},) + _shape)", indent)
     for i, v in enumerate(values):
@@ -281,6 +312,8 @@ class _Hoist:
             if out is None:
                 out = self.table[e] = sp.Symbol(f"k_{len(self.order)}")
                 self.order.append((out, e))
+        elif kind and isinstance(e, (sp.Mul, sp.Add)) and self._grouped(e) is not None:
+            out = self._grouped(e)
         elif kind:
             args = [self._replace(a) for a in e.args]
             out = e.func(*args) if any(a is not b for a, b in zip(args, e.args)) else e
@@ -289,8 +322,60 @@ class _Hoist:
         self._done[e] = out
         return out
 
+    def _grouped(self, e):
+        """A sum or product of parameter-only and other arguments with its parameter-only ones hoisted as one
+        constant (``0.0083*p_159*k_50*k_51*x`` -> ``k_9*x``: three multiplications fewer at every call), or None
+        when fewer than two arguments are parameter-only."""
+        fixed = [a for a in e.args if self._kind(a) <= 1]
+        if len(fixed) < 2 or not any(self._kind(a) == 1 for a in fixed):
+            return None
+        group = self._replace(e.func(*fixed))
+        rest = [self._replace(a) for a in e.args if self._kind(a) == 2]
+        return e.func(group, *rest)
+
     def __call__(self, expr):
         return self._replace(sp.sympify(expr))
+
+
+class _InputHoist(_Hoist):
+    """Subexpressions of the inputs, switches, time and parameters alone (``max(N, N_min)``, the fuel
+    loop's ``T_amb/N`` terms), computed once at the top of a right-hand-side call as ``v_i``: the
+    per-block CSE would compute them again in every block and at every Newton iteration."""
+
+    def __init__(self, slow: set, fast_names: set):
+        super().__init__(slow)
+        self.fast_names = fast_names  # the symbols that vary within a call: states and algebraic nodes
+
+    def _kind(self, e) -> int:
+        """0: a number or only parameters/constants, 1: also inputs, switches or time, 2: states or nodes."""
+        r = self._memo.get(e)
+        if r is None:
+            if e.is_Symbol:
+                r = 2 if e in self.fast_names else (1 if e in self.params else 0)
+            elif e.is_Atom:
+                r = 0
+            else:
+                r = max((self._kind(a) for a in e.args), default=0)
+            self._memo[e] = r
+        return r
+
+    def _replace(self, e):
+        out = self._done.get(e)
+        if out is not None:
+            return out
+        kind = 0 if e.is_Atom else self._kind(e)
+        if kind == 1 and isinstance(e, sp.Expr):
+            out = self.table.get(e)
+            if out is None:
+                out = self.table[e] = sp.Symbol(f"v_{len(self.order)}")
+                self.order.append((out, e))
+        elif kind == 2:
+            args = [self._replace(a) for a in e.args]
+            out = e.func(*args) if any(a is not b for a, b in zip(args, e.args)) else e
+        else:
+            out = e
+        self._done[e] = out
+        return out
 
 
 def _rates(system: SymbolicSystem, names: Names) -> list[sp.Expr]:
@@ -311,11 +396,19 @@ def _rhs_plan(system: SymbolicSystem, names: Names, hoist: _Hoist, rates: list[s
         alg.append((k, hoist(names(a.guess)), (hoist(R), hoist(dR))))
     ders = [hoist(r) for r in rates]
     ders += [hoist(names(e)) for e in system.quadratures.values()]
-    return alg, ders
+    # then what depends on the inputs but not on the states, once per call
+    slow = {sym for sym, code in names.code.items() if code.startswith(("u_", "s_")) or code == "t"}
+    fast = set(names.x) | set(names.y)
+    ih = _InputHoist(slow, fast)
+    alg = [(k, ih(first), None if newton is None else (ih(newton[0]), ih(newton[1]))) for k, first, newton in alg]
+    ders = [ih(d) for d in ders]
+    return ih.order, alg, ders
 
 
-def _rhs_body(w: _Writer, alg, ders, scalar: bool):
-    """Algebraic nodes in solve order (closed form or Newton), then the derivatives into ``_out``."""
+def _rhs_body(w: _Writer, slow, alg, ders, scalar: bool):
+    """Input-only terms, algebraic nodes in solve order (closed form or Newton), then the derivatives into ``_out``."""
+    if slow:
+        w.block([str(v) for v, _ in slow], [e for _, e in slow], thorough=True)
     for k, first, newton in alg:
         w.block([f"y_{k}"], [first], thorough=True)
         if newton is None:
@@ -387,6 +480,7 @@ def generate(system: SymbolicSystem, params: list[str], derived: dict[str, sp.Ex
     w = _Writer(names)
     w.emit("# generated by thermograph.compile.codegen; do not edit", 0)
     w.emit("import math", 0)
+    w.emit("import operator as _operator", 0)
     w.emit("import numpy", 0)
     w.emit("", 0)
     w.emit("class FilmNotConverged(ArithmeticError):", 0)
@@ -411,7 +505,7 @@ def generate(system: SymbolicSystem, params: list[str], derived: dict[str, sp.Ex
     # parameter-only subexpressions are computed once per parameter vector (``constants``), not per call
     hoist = _Hoist(names.params)
     rates = _rates(system, names)
-    alg, ders = _rhs_plan(system, names, hoist, rates)
+    slow, alg, ders = _rhs_plan(system, names, hoist, rates)
     n_q = len(system.quadratures)
     w.emit("def constants(p):", 0)
     w.emit("_shape = numpy.shape(p[0]) if len(p) else ()")
@@ -425,7 +519,7 @@ def generate(system: SymbolicSystem, params: list[str], derived: dict[str, sp.Ex
     w.emit("_shape = _shape_of(t, x)")
     _header(w, names, with_y=False)
     w.unpack("k", "k", len(hoist.order))
-    _rhs_body(w, alg, [], scalar=False)
+    _rhs_body(w, slow, alg, [], scalar=False)
     _stack(w, "_y", [f"y_{k}" for k in range(names.n_y)])
     w.emit("return _y")
     w.emit("", 0)
@@ -434,7 +528,7 @@ def generate(system: SymbolicSystem, params: list[str], derived: dict[str, sp.Ex
     w.emit("_shape = _shape_of(t, x)")
     _header(w, names, with_y=False)
     w.unpack("k", "k", len(hoist.order))
-    _rhs_body(w, alg, ders, scalar=False)
+    _rhs_body(w, slow, alg, ders, scalar=False)
     w.emit("return _out")
     w.emit("", 0)
 
@@ -443,10 +537,10 @@ def generate(system: SymbolicSystem, params: list[str], derived: dict[str, sp.Ex
     ws.emit("def rhs_scalar(t, x, p, u, s, k):", 0)
     _header(ws, names, with_y=False)
     ws.unpack("k", "k", len(hoist.order))
-    _rhs_body(ws, alg, ders, scalar=True)
+    _rhs_body(ws, slow, alg, ders, scalar=True)
     ws.emit("return _out")
     ws.emit("", 0)
-    w.lines += ws.lines
+    w.lines += _only_used(ws.lines, ("p", "k"))
     w.emit("def _heaviside(v):", 0)
     w.emit("return v if v != v else (0.5 if v == 0 else (1.0 if v > 0 else 0.0))")
     w.emit("", 0)
