@@ -281,19 +281,24 @@ class _Hoist:
     two balances and an energy integral is rebuilt once, not three times.
     """
 
-    def __init__(self, params: set):
-        self.params = params
+    #: name of the hoisted symbols; whether sums and products hoist their parameter-only arguments together
+    prefix, grouped = "k", True
+
+    def __init__(self, params: set, fast: set | None = None):
+        # ``params``: the symbols a hoisted term may contain; ``fast``: those it may not (default: all others)
+        self.params, self.fast = params, fast
         self.table: dict[sp.Expr, sp.Symbol] = {}
         self.order: list[tuple[sp.Symbol, sp.Expr]] = []
         self._memo: dict[sp.Basic, int] = {}
         self._done: dict[sp.Basic, sp.Basic] = {}
 
     def _kind(self, e) -> int:
-        """0: no symbols, 1: parameters only, 2: depends on something else."""
+        """0: nothing that matters, 1: hoistable symbols only, 2: depends on something else."""
         r = self._memo.get(e)
         if r is None:
             if e.is_Symbol:
-                r = 1 if e in self.params else 2
+                varies = e not in self.params if self.fast is None else e in self.fast
+                r = 2 if varies else (1 if e in self.params else 0)
             elif e.is_Atom:
                 r = 0
             else:
@@ -310,9 +315,9 @@ class _Hoist:
         if kind == 1 and isinstance(e, sp.Expr):
             out = self.table.get(e)
             if out is None:
-                out = self.table[e] = sp.Symbol(f"k_{len(self.order)}")
+                out = self.table[e] = sp.Symbol(f"{self.prefix}_{len(self.order)}")
                 self.order.append((out, e))
-        elif kind and isinstance(e, (sp.Mul, sp.Add)) and self._grouped(e) is not None:
+        elif kind and self.grouped and isinstance(e, (sp.Mul, sp.Add)) and self._grouped(e) is not None:
             out = self._grouped(e)
         elif kind:
             args = [self._replace(a) for a in e.args]
@@ -340,42 +345,10 @@ class _Hoist:
 class _InputHoist(_Hoist):
     """Subexpressions of the inputs, switches, time and parameters alone (``max(N, N_min)``, the fuel
     loop's ``T_amb/N`` terms), computed once at the top of a right-hand-side call as ``v_i``: the
-    per-block CSE would compute them again in every block and at every Newton iteration."""
+    per-block CSE would compute them again in every block and at every Newton iteration.
+    ``params`` are the inputs, switches and time; ``fast`` the states and algebraic nodes."""
 
-    def __init__(self, slow: set, fast_names: set):
-        super().__init__(slow)
-        self.fast_names = fast_names  # the symbols that vary within a call: states and algebraic nodes
-
-    def _kind(self, e) -> int:
-        """0: a number or only parameters/constants, 1: also inputs, switches or time, 2: states or nodes."""
-        r = self._memo.get(e)
-        if r is None:
-            if e.is_Symbol:
-                r = 2 if e in self.fast_names else (1 if e in self.params else 0)
-            elif e.is_Atom:
-                r = 0
-            else:
-                r = max((self._kind(a) for a in e.args), default=0)
-            self._memo[e] = r
-        return r
-
-    def _replace(self, e):
-        out = self._done.get(e)
-        if out is not None:
-            return out
-        kind = 0 if e.is_Atom else self._kind(e)
-        if kind == 1 and isinstance(e, sp.Expr):
-            out = self.table.get(e)
-            if out is None:
-                out = self.table[e] = sp.Symbol(f"v_{len(self.order)}")
-                self.order.append((out, e))
-        elif kind == 2:
-            args = [self._replace(a) for a in e.args]
-            out = e.func(*args) if any(a is not b for a, b in zip(args, e.args)) else e
-        else:
-            out = e
-        self._done[e] = out
-        return out
+    prefix, grouped = "v", False
 
 
 def _rates(system: SymbolicSystem, names: Names) -> list[sp.Expr]:
@@ -399,7 +372,7 @@ def _rhs_plan(system: SymbolicSystem, names: Names, hoist: _Hoist, rates: list[s
     # then what depends on the inputs but not on the states, once per call
     slow = {sym for sym, code in names.code.items() if code.startswith(("u_", "s_")) or code == "t"}
     fast = set(names.x) | set(names.y)
-    ih = _InputHoist(slow, fast)
+    ih = _InputHoist(slow, fast=fast)
     alg = [(k, ih(first), None if newton is None else (ih(newton[0]), ih(newton[1]))) for k, first, newton in alg]
     ders = [ih(d) for d in ders]
     return ih.order, alg, ders
