@@ -340,7 +340,7 @@ def table(res: dict) -> str:
     rows.append(("sweep of the same 1000 on a 2-worker Dask LocalCluster (4 tasks of 250)",
                  _g(r, "sweep_1000_local", "seconds", unit=" s")
                  + f", {_g(r, 'sweep_1000_local', 'per_variant_s', unit=' s')}"
-                 " per variant", "1000 in 30 s"))
+                 " per variant", "(a sweep of batches; the goal is one batch)"))
     rows.append(("batch of 100, every variant within tolerance (tolerance='each')",
                  _g(r, "batch_100_each", "seconds", unit=" s") + f", {_g(r, 'batch_100_each', 'steps', '{}')} steps",
                  ""))
