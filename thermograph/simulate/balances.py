@@ -109,20 +109,16 @@ def node_terms(result) -> list[Term]:
             out.append(Term(node, name, kind, other, power, energy, exact))
 
     zero = np.zeros(len(t))
-    for lk in g.links.values():
-        Q = obs.get(f"Q:{lk.name}", zero)
-        E = integral(lk.name)
+    # a link's heat flow and a flow's enthalpy, from a to b: the solver's integral where there is one
+    between = [(lk, "link", f"Q:{lk.name}", lk.name) for lk in g.links.values()]
+    between += [(f, "flow", f"H:{f.name}", f"H:{f.name}") for f in g.flows.values()]
+    for item, kind, signal, key in between:
+        Q = obs.get(signal, zero)
+        E = integral(key)
         exact = E is not None
         E = cumulative(t, Q) if E is None else E
-        add(lk.a, lk.name, "link", lk.b, -Q, -E, exact)
-        add(lk.b, lk.name, "link", lk.a, Q, E, exact)
-    for f in g.flows.values():
-        H = obs.get(f"H:{f.name}", zero)
-        E = integral(f"H:{f.name}")
-        exact = E is not None
-        E = cumulative(t, H) if E is None else E
-        add(f.a, f.name, "flow", f.b, -H, -E, exact)
-        add(f.b, f.name, "flow", f.a, H, E, exact)
+        add(item.a, item.name, kind, item.b, -Q, -E, exact)
+        add(item.b, item.name, kind, item.a, Q, E, exact)
     for s in g.sources.values():
         P = obs.get(f"Q:{s.name}", zero)
         E_total = integral(s.name)

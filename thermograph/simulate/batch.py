@@ -34,7 +34,7 @@ from thermograph.simulate import rosenbrock
 from thermograph.simulate.inputs import Schedule
 from thermograph.simulate.results import SolverStats
 from thermograph.simulate.rosenbrock import GAMMA
-from thermograph.simulate.run import integral_atol
+from thermograph.simulate.run import integral_atol, simulate
 
 KELVIN = 273.15
 #: Relative finite-difference step of the batched Jacobian (same as the model's own).
@@ -282,10 +282,7 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
     c_all = np.concatenate([cols_x, cols_q])
 
     track = schedule.track(names, nominal, 0.0, t_end)
-    seg = {"end": t_end}
-
-    def inputs(t):
-        return track(t, left=track.affine and t >= seg["end"])  # before a step input's jump at the segment end
+    inputs = track.at
 
     def fun(t, z):
         u = inputs(t)
@@ -326,7 +323,7 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
 
     t0, z, wstate = 0.0, z0, {}
     for t1 in stops[1:]:
-        seg["end"] = float(t1)
+        track.segment_end = float(t1)
         want = t_out[(t_out > t0) & (t_out <= t1)]
         try:
             rosenbrock.integrate(fun, jac, t0, float(t1), z, algebra, rtol, atol_vec, np.inf, want, [],
@@ -346,7 +343,6 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
 
 
 def _single(model, values, schedule, t_end, start, rtol, atol, output_dt, audit, wall0) -> BatchResult:
-    from thermograph.simulate.run import simulate
     if isinstance(start, str) and start != "cold":
         raise ThermographError(f"a batch starts 'cold' or from a temperature in K, not {start!r}")
     r = simulate(model.with_parameters(**values), schedule, t_end, start, rtol=rtol, atol=atol, output_dt=output_dt)

@@ -58,12 +58,12 @@ class Series:
         return np.array([])
 
     def kinks(self) -> np.ndarray:
-        """Sample times where a linear interpolant changes slope (inside the sampled range). [s]"""
-        if self.kind != "linear" or len(self.time) < 3:
-            return self.time[[0, -1]] if len(self.time) > 1 and self.kind == "linear" else np.array([])
+        """Sample times where a linear interpolant changes slope, its first and last sample included (the
+        values are held outside them). [s]"""
+        if self.kind != "linear" or len(self.time) < 2:
+            return np.array([])
         slope = np.diff(self.values) / np.diff(self.time)
         bend = np.abs(np.diff(slope)) > 1e-12 * (1.0 + np.abs(slope[1:]))
-        # the held values outside the samples bend the interpolant at both ends too
         return np.concatenate([self.time[:1], self.time[1:-1][bend], self.time[-1:]])
 
 
@@ -169,6 +169,14 @@ class InputTrack:
                 U[:, i] = float(g)
         self._U, self._S, self._k = U, S, self.knots.tolist()
 
+    #: End of the segment being integrated [s] (set by the integrator): there, :meth:`at` gives the
+    #: value before a step input's jump, so a segment's last stages do not see the next segment's input.
+    segment_end = np.inf
+
+    def at(self, t) -> np.ndarray:
+        """Inputs at ``t`` within the current segment (see :attr:`segment_end`)."""
+        return self(t, left=self.affine and t >= self.segment_end)
+
     def interior(self) -> np.ndarray:
         """Knots strictly inside (t0, t1): where the inputs bend. [s]"""
         return self.knots[1:-1]
@@ -176,7 +184,7 @@ class InputTrack:
     def __call__(self, t, left: bool = False) -> np.ndarray:
         """Inputs at ``t``; ``left=True`` gives the limit from below (a step input before its jump)."""
         if not self.affine or np.ndim(t):
-            if left and self.affine is False:
+            if left and not self.affine:
                 raise ThermographError("left limits need a schedule of constants and series")
             return self.schedule.matrix(self.names, self.nominal, t)
         k = (bisect_left if left else bisect_right)(self._k, t) - 1

@@ -127,12 +127,7 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
 
     names, nominal = model.inputs, model.input_nominal
     track = schedule.track(names, nominal, 0.0, t_end)
-    seg = {"end": t_end}
-    affine = track.affine
-
-    def inputs(t):
-        # a segment ends at a jump of a step input: its last stages see the value before the jump
-        return track(t, left=affine and t >= seg["end"])
+    inputs, knots = track.at, track.interior()
     stats = SolverStats(method=method, rtol=rtol, atol=atol)
     last_good = {"t": 0.0, "x": x0.copy(), "dx": np.zeros(model.n)}
     tick = {"wall": 0.0}
@@ -168,6 +163,11 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
     t0, z = 0.0, z0
     s_cur = s
     wstate = {"h": first_step}  # step size and Jacobian of the Rosenbrock stepper, carried across segments
+
+    def emit(tt, zz):  # outputs of a segment, with the switches in force (s_cur read at call time)
+        ts.append(tt)
+        zs.append(zz)
+        ss.append(np.repeat(s_cur[:, None], len(tt), axis=1))
     algebra = (rosenbrock.Sparse if model.n + model.q > model.SPARSE_ABOVE else rosenbrock.Dense)(model.n)
     if t_eval[0] == 0.0:
         ts.append(np.array([0.0]))
@@ -179,19 +179,14 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
     try:
         while t0 < t_end:
             t1 = float(stops[stops > t0][0])
-            seg["end"] = t1
+            track.segment_end = t1
             watched = [e for e in model.events if _could_fire(e, s_cur, model)]
             evs = [make_event(model.events.index(e), e) for e in watched]
             seg_eval = np.append(t_eval[(t_eval > t0) & (t_eval < t1)], t1)
-
-            def emit(tt, zz):
-                ts.append(tt)
-                zs.append(zz)
-                ss.append(np.repeat(s_cur[:, None], len(tt), axis=1))
             if own:
                 try:
                     fired = rosenbrock.integrate(fun, jac, t0, t1, z, algebra, rtol, atol_vec, max_step, seg_eval,
-                                                 evs, stats, emit, knots=track.interior(), state=wstate)
+                                                 evs, stats, emit, knots=knots, state=wstate)
                 finally:
                     stats.segments += 1
             else:
