@@ -235,8 +235,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--start", help="cold, hot or a start temperature in degC")
     r.add_argument("--out", default="out", help="output folder (default ./out)")
     r.add_argument("--quiet", action="store_true", help="print nothing but errors")
-    r.add_argument("--method", default="ROS34PW2", choices=("ROS34PW2", "BDF", "Radau", "LSODA"),
-                   help="integrator (default ROS34PW2; scipy's BDF, Radau, LSODA to cross-check)")
+    r.add_argument("--method", default=RUN_METHODS[0], choices=RUN_METHODS,
+                   help=f"integrator (default {RUN_METHODS[0]}; scipy's {', '.join(RUN_METHODS[1:])} to cross-check)")
     r.add_argument("--rtol", type=float, help="relative tolerance (default 1e-5, scipy's methods 1e-6)")
     r.add_argument("--atol", type=float, help="absolute tolerance in K (default 1e-3, scipy's methods 1e-6)")
     r.set_defaults(func=cmd_run)
@@ -256,9 +256,7 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("workbook", help="engine workbook (.xlsx) or 'viper', 'demo'")
     sw.add_argument("--vary", action="append", required=True, metavar="NAME=START:STOP:COUNT",
                     help="a base parameter and its evenly spaced values (repeat for a grid)")
-    sw.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
-    sw.add_argument("--serial", action="store_true", help="no Dask: run the batches one after the other here")
-    sw.add_argument("--workers", type=int, default=2, help="workers of the local cluster (default 2)")
+    _dask_options(sw)
     sw.add_argument("--cycle", help="as for run (default: the workbook's)")
     sw.add_argument("--start", help="cold or a start temperature in degC (default: the workbook's)")
     sw.add_argument("--out", default="out", help="output folder for sweep.csv and sweep.json (default ./out)")
@@ -285,12 +283,21 @@ def build_parser() -> argparse.ArgumentParser:
                            "re-run")
             c.add_argument("--force", action="store_true", help="with --apply: overwrite an existing patched "
                            "workbook in --out (never the input workbook)")
-            c.add_argument("--scheduler", help="address of an existing Dask scheduler for the fits' batches "
-                           "(default: a local cluster)")
-            c.add_argument("--serial", action="store_true", help="no Dask: every batch in this process")
-            c.add_argument("--workers", type=int, default=2, help="workers of the local cluster (default 2)")
+            _dask_options(c)
         c.set_defaults(func=func)
     return p
+
+
+#: ``simulate``'s methods, written out so that building the parser does not import scipy (0.4 s for
+#: every command); tests/cli checks them against thermograph.simulate.run.METHODS.
+RUN_METHODS = ("ROS34PW2", "BDF", "Radau", "LSODA")
+
+
+def _dask_options(p) -> None:
+    """Where the batches run: the options ``sweep`` and ``diagnose`` share."""
+    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
+    p.add_argument("--serial", action="store_true", help="no Dask: run the batches one after the other here")
+    p.add_argument("--workers", type=int, default=2, help="workers of the local cluster (default 2)")
 
 
 def _with_cell(exc: ThermographError) -> str:

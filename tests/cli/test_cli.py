@@ -38,6 +38,12 @@ def test_run_with_scipys_bdf_gives_the_same_answer(tmp_path):
     assert a["final"]["T_degC"]["sump"] == pytest.approx(b["final"]["T_degC"]["sump"], abs=0.01)
 
 
+def test_the_run_methods_of_the_cli_are_simulates():
+    from thermograph.cli import RUN_METHODS
+    from thermograph.simulate.run import METHODS
+    assert RUN_METHODS == METHODS
+
+
 def test_equations_text_and_latex(capsys):
     assert main(["equations", "demo", "--node", "gallery"]) == 0
     out = capsys.readouterr().out

@@ -108,8 +108,8 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
     t_end = float(t_end if t_end is not None else (schedule.duration or 0.0))
     if not t_end > 0:
         raise ThermographError("the run needs a positive duration: give t_end or a schedule with a duration")
-    if method != rosenbrock.METHOD and method not in _METHODS:
-        raise ThermographError(f"unknown method {method!r}: expected one of {rosenbrock.METHOD}, {', '.join(_METHODS)}")
+    if method not in METHODS:
+        raise ThermographError(f"unknown method {method!r}: expected one of {', '.join(METHODS)}")
     own = method == rosenbrock.METHOD
     rtol = (rosenbrock.RTOL if own else 1e-6) if rtol is None else float(rtol)
     atol = (rosenbrock.ATOL if own else 1e-6) if atol is None else float(atol)
@@ -232,6 +232,8 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
 
 
 _METHODS = {"BDF": BDF, "Radau": Radau, "LSODA": LSODA}
+#: Every method ``simulate`` takes, the default first.
+METHODS = (rosenbrock.METHOD, *_METHODS)
 
 
 def integral_atol(atol: float) -> float:
