@@ -80,17 +80,18 @@ EXPECTED = {
     "signal:rho_coolant_T": "42a8cb0a2b", "signal:mu_coolant": "afa4f6a3e9",
     "signal:k_coolant": "945edd9256", "signal:cp_coolant_T": "4de49989ca",
     "signal:Re_coolant": "3595f3f714", "signal:h_coolant_conv": "a3449b2715",
-    "signal:BMEP": "ac8ea296d1", "signal:FMEP_engine": "6bea9a54d8",
-    "signal:m_fuel_0": "e57671d2c2", "signal:m_fuel_1": "ec4b7ac76f",
-    "signal:m_fuel_2": "bea6c4dc51", "signal:m_fuel_3": "7ec732e3be",
-    "signal:m_fuel": "d927846c26", "signal:PMEP_Pa": "c44943d422",
+    "signal:BMEP_demand": "2af47e0257", "signal:FMEP_engine": "6bea9a54d8",
+    "signal:m_fuel_0": "7ef147d367", "signal:m_fuel_1": "57c4e9a5a4",
+    "signal:m_fuel_2": "ff622277dd", "signal:m_fuel_3": "ce62d7e5b3",
+    "signal:m_fuel": "c3fd95a2e5", "signal:PMEP_Pa": "c44943d422",
+    "signal:BMEP": "67945d541e", "signal:torque_brake": "29d149e4bd", "signal:m_exhaust": "83640e1857",
     "signal:m_air": "4a7022a78c", "signal:T_gas_effective": "59e77a1a1a",
-    "signal:Re_gas": "dcb3ddc647", "signal:Q_gas_cylinder": "40d8ae18d0",
-    "signal:Q_gas_port": "71e0fe2b5f", "signal:brake_power": "bf8ac4eb09",
+    "signal:Re_gas": "dcb3ddc647", "signal:Q_gas_cylinder": "a9b0e09dc1",
+    "signal:Q_gas_port": "660d26e0a5", "signal:brake_power": "9be1df2da6",
     "signal:gas_cylinder_area_potential": "52c121d175", "signal:gas_exhaust_port_area_potential": "880c17b2f7",
     "signal:exhaust_power": "76d89d466b", "signal:fuel": "b6fc37c675",
     "signal:fuel_power": "91c9157db2", "signal:pumping_power": "f317ddf238",
-    "signal:PMEP": "63c02f5579", "signal:T_exhaust": "4a55096098",
+    "signal:PMEP": "63c02f5579", "signal:T_exhaust": "4349838a39",
     "flow:suction": "73ff973cf2", "flow:to_cooler": "3c327566b3",
     "flow:to_front_gallery": "e515e8a9df", "flow:to_main_gallery": "6120b78657",
     "flow:main_bearing_feed": "f9dfe92622", "flow:crank_drillings": "1c3f074c04",
@@ -516,12 +517,15 @@ class Reference:
                 slope = (0.3 * ((2.0 * ea * m_ex + eb) * BAR * (m_ex / m_f) - dP_man)
                          - 0.03 * P_amb * BAR / P_man ** 2 * dP_man)
                 m_f = m_f - (m_f - kf * (base + pmep)) / (1.0 - kf * slope)
+            # overrun: fuel falls with a negative demand at the zero-load throttle, cut off below the motoring MEP
+            m_f += kf * 4.0 * math.pi * (torque if torque < 0.0 else 0.0) / Vd
             m_fuel = N * (m_f if m_f > 0.0 else 0.0) / Nf
             # gas-side heat (Eq. 3.5-3.6), driven by T_ga - T_coolant
             T_ga, k_Re, k_cyl, k_port = gas_cache.get(T_amb) or gas_at(T_amb)
             m_g = m_fuel * (afr + 1.0) / ncyl
             Re_g = k_Re * (m_g if m_g > m_gas_min else m_gas_min)
-            drive = (T_ga - T_cool) * Re_g ** 0.7 * N / Nf  # none with the engine stopped
+            # none with the engine stopped; below the floor flow (fuel cut off) in proportion to the burning gas
+            drive = (T_ga - T_cool) * Re_g ** 0.7 * N / Nf * (m_g / m_gas_min if m_g < m_gas_min else 1.0)
             Q_cyl, Q_port = k_cyl * drive, k_port * drive
             shares = []
             for Q_src, areas in zip((Q_cyl, Q_port), gas_areas):
@@ -718,8 +722,9 @@ def _run_rosenbrock(fun, jac, schedule, ref, t_end, x0, n, q, rtol, atol, t_eval
 #: walls above the coolant's saturation, 392.3 K, so that Chen's boiling term is active); hot (radiator fully open).
 CHECK_STATES = {"cold": (298.15, 298.15, None), "mid-warm": (335.0, 333.0, None),
                 "fully warm": (370.0, 368.0, 405.0), "hot": (390.0, 380.0, 415.0)}
-#: Operating points of the RHS check: speed [rev/min] and torque [N m] (overrun: negative torque, BMEP clipped).
-CHECK_POINTS = {"idle": (750.0, 0.0), "2000 rev/min": (2000.0, 30.0), "overrun": (1500.0, -20.0),
+#: Operating points of the RHS check: speed [rev/min] and torque [N m] (overrun: a negative demand, part-fuelled;
+#: motored: below the motoring torque, fuel cut off).
+CHECK_POINTS = {"idle": (750.0, 0.0), "2000 rev/min": (2000.0, 30.0), "overrun": (1500.0, -20.0), "motored": (1500.0, -60.0),
                 "stopped": (0.0, 0.0)}
 
 

@@ -124,6 +124,11 @@ def cmd_run(args) -> int:
         warm = _warm_up_line(summary)
         if warm:
             print(f"thermograph: {warm}", file=sys.stderr)
+        if e.get("motoring"):
+            print(f"thermograph: motored (negative brake torque) for part of the run: fuel cut off for "
+                  f"{summary.get('fuel_cut_s') or 0:.0f} s, {e['motoring']:.1f} kJ from the wheels"
+                  + (f", {e['vehicle_brakes']:.1f} kJ beyond the engine's drag to the vehicle's brakes"
+                     if e.get("vehicle_brakes") else ""), file=sys.stderr)
     for b in summary["guard"]["bounds"]:  # a failed run says why, --quiet or not
         print(f"thermograph: physical bound violated: {b}", file=sys.stderr)
     return 0 if summary["guard"]["ok"] else 1

@@ -65,7 +65,9 @@ def test_engine_speed_never_reaches_2000_rpm(name):
     c = get_cycle(name)
     assert c.duration == 1180.0
     assert c.columns["N"].max() < 2000.0
-    assert c.columns["torque"].min() >= 0.0
+    # negative only where the wheels would drive the engine (the nedc's overrun); the aNEDC's dynamometer absorbs
+    fired = c.columns["overrun"] == 0 if "overrun" in c else np.ones(c.time.size, bool)
+    assert c.columns["torque"][fired].min() >= 0.0
 
 
 @pytest.mark.parametrize("name", ["nedc", "anedc"])
@@ -84,12 +86,13 @@ def test_nedc_idle_time_by_hand():
     assert cycle_statistics(nedc())["idle_s"] == pytest.approx(280.0, abs=0.1)
 
 
-def test_nedc_overrun_is_flagged_with_zero_torque():
+def test_nedc_overrun_is_flagged_with_the_negative_demand():
+    # the engine model, not the cycle, knows the motoring torque: the cycle passes the driveline's demand
     c = nedc()
     over = c.columns["overrun"] == 1
     assert over.any()
-    np.testing.assert_array_equal(c.columns["torque"][over], 0.0)
-    assert np.all(c.columns["torque_demand"][over] < 0)
+    assert np.all(c.columns["torque"][over] < 0)
+    assert np.all(c.columns["torque"][~over] >= 0)
     # only while the car decelerates
     assert np.all(np.gradient(c.columns["speed"], c.time)[over] < 0)
 

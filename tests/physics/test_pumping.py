@@ -91,3 +91,30 @@ def test_newton_steps_as_separate_functions_equal_fuel_and_pumping():
     ref = pumping.fuel_and_pumping(*args)
     assert m == ref["m_f"]
     assert pumping.pmep_of_fuel(m, 0.002, 1500.0, 300.0, 1.0e5) == ref["pmep"]
+
+
+# --- overrun: negative brake demand (thermograph's extension; the thesis's aNEDC has torque >= 0) ---
+
+def test_overrun_fuel_flow_by_hand():
+    # k = V_s N / (120 Q_LHV eta_c eta_gi) = 1.999e-3 * 1500 / (120 * 44e6 * 0.98 * 0.30) = 1.93131e-9 kg/(s Pa)
+    k = V_S * 1500.0 / (120.0 * 44e6 * 0.98 * 0.30)
+    assert k == pytest.approx(1.93131e-9, rel=1e-5)
+    m0 = 2.5e-4  # the zero-load fuel [kg/s]
+    assert p.overrun_fuel_flow(m0, 1e5, 1500.0, V_S) == m0          # fired: the loop's fuel, unchanged
+    assert p.overrun_fuel_flow(m0, -5e4, 1500.0, V_S) == pytest.approx(m0 - 5e4 * k, rel=1e-12)
+    assert p.overrun_fuel_flow(m0, -2e5, 1500.0, V_S) == 0.0        # below -m0/k = -1.294e5 Pa: cut off
+    # the cut-off sits at minus the motoring MEP of the converged loop, m0 = k (FMEP + PMEP)
+    fmep = 1.0e5
+    r = p.fuel_and_pumping(0.0, fmep, 0.0, 1500.0, V_S, 300.0, 1e5)
+    motoring = fmep + r["pmep"]
+    assert p.overrun_fuel_flow(r["m_f"], -0.999 * motoring, 1500.0, V_S) > 0.0
+    assert p.overrun_fuel_flow(r["m_f"], -1.001 * motoring, 1500.0, V_S) == 0.0
+
+
+def test_delivered_bmep_is_the_demand_or_the_motoring_mep():
+    # Eq. 3.35 with zero indicated work: BMEP = -(FMEP + AMEP + PMEP)
+    assert p.delivered_bmep(-2e4, 9e4, 0.0, 4e4) == -2e4
+    assert p.delivered_bmep(-2e5, 9e4, 1e4, 4e4) == -1.4e5
+    assert p.delivered_bmep(3e5, 9e4, 0.0, 4e4) == 3e5
+    b = sp.Symbol("b")
+    assert float(p.delivered_bmep(b, 9e4, 0.0, 4e4).subs(b, -2e5)) == -1.3e5

@@ -720,10 +720,12 @@ def nedc(vehicle=None, profile: str = "auto") -> DriveCycle:
 
     Returns
     -------
-    DriveCycle ``nedc`` at 1 Hz with ``N`` [rev/min], ``torque`` [N m] (brake
-    torque, 0 in overrun), ``engine_on``, ``speed`` [m/s], ``gear``,
-    ``overrun`` (1 where a vehicle cuts fuel and the wheels motor the engine)
-    and ``torque_demand`` [N m] (negative in overrun); phases UDC1-4, EUDC.
+    DriveCycle ``nedc`` at 1 Hz with ``N`` [rev/min], ``torque`` [N m] (the
+    driveline's demand on the engine, negative in overrun), ``engine_on``,
+    ``speed`` [m/s], ``gear`` and ``overrun`` (1 where the wheels would drive
+    the engine); phases UDC1-4, EUDC. In overrun the engine model cuts the fuel
+    and delivers its motoring torque; the vehicle's brakes take the rest
+    (:func:`thermograph.physics.pumping.overrun_fuel_flow`).
 
     Notes
     -----
@@ -739,18 +741,17 @@ def nedc(vehicle=None, profile: str = "auto") -> DriveCycle:
     ops = _vehicle.engine_operating_points(veh, trace.time, speed)
     cols = {
         "N": np.round(ops["N"], 1),
-        "torque": np.round(ops["torque"], 2),
+        "torque": np.round(np.where(ops["overrun"] > 0, ops["torque_demand"], ops["torque"]), 2),
         "engine_on": np.ones_like(speed),
         "speed": speed,
         "gear": ops["gear"],
         "overrun": ops["overrun"],
-        "torque_demand": np.round(ops["torque_demand"], 2),
     }
     provenance = "\n".join([
         f"NEDC engine operating points from the {profile} speed profile of data/nedc_1hz.csv "
         f"(CO2MPAS type-approval breakpoints), by thermograph.engine.vehicle.engine_operating_points.",
-        "Overrun: torque = 0 and overrun = 1 where the wheels would drive the engine (fuel cut; the engine",
-        "model sets the motored brake torque); torque_demand keeps the negative driveline demand.",
+        "Overrun: overrun = 1 and torque = the negative driveline demand where the wheels would drive the",
+        "engine; the engine model cuts the fuel there and delivers its motoring torque, the brakes the rest.",
         _vehicle_provenance(veh),
     ])
     return DriveCycle("nedc", trace.time, cols, phases=trace.phases, provenance=provenance)
@@ -818,7 +819,8 @@ def anedc(base: DriveCycle | None = None, passes: int = ANEDC_SMOOTHING_PASSES,
     t = base.time
     speed = base.columns["speed"]
     n = _rate_limit(_smooth_121(base.columns["N"], passes), t, speed_rate)
-    tq = _rate_limit(_smooth_121(base.columns["torque"], passes), t, torque_rate)
+    # a dynamometer that only absorbs: overrun is zero load, fired
+    tq = _rate_limit(_smooth_121(np.maximum(base.columns["torque"], 0.0), passes), t, torque_rate)
     standing = speed <= 0
     # Keep the idle exact away from the launch/stop transients (one sample either side).
     idle_zone = standing & np.concatenate(([True], standing[:-1])) & np.concatenate((standing[1:], [True]))

@@ -367,11 +367,14 @@ def add_combustion(g: EngineGraph, L) -> None:
     P("C1_qc1c2", 0.55, "", "QC1C2 constant C1", "chosen (physics.gas_side)")
     P("C2_qc1c2", 2.0, "", "QC1C2 port constant C2", "chosen (physics.gas_side)")
     P("spark_retard", 0.0, "deg", "spark retard from MBT", "thesis Eq. 3.10")
-    P("m_gas_min", 1e-6, "kg/s", "floor of the cylinder gas flow in the Reynolds number (engine stopped)", "choice")
+    P("m_gas_min", 1e-6, "kg/s", "floor of the cylinder gas flow in the Reynolds number (engine stopped, fuel cut "
+      "off); below it the gas-side heat falls in proportion to the burning gas flow", "choice")
     Vd, nc, B = S(g.displacement), S("NUM_CYL"), S("BORE")
     sig = g.signal
     Nf = sp.Max(N, S("N_friction_min"))
-    bmep = sig("BMEP", call("brake_mean_effective_pressure", sp.Max(torque, 0), Vd), "Pa")
+    # the driveline's demand, negative in overrun; the fuel loop runs at zero load for a negative demand
+    demand = sig("BMEP_demand", call("brake_mean_effective_pressure", torque, Vd), "Pa")
+    bmep = sp.Max(demand, 0)
     # the built-in sum of every Friction row, so that a row added or changed in the workbook moves the fuel
     fmep = sig("FMEP_engine", S(FRICTION_TOTAL), "kPa")
     running = N / Nf  # 1 above the friction floor speed, falls to 0 as the engine stops
@@ -381,12 +384,21 @@ def add_combustion(g: EngineGraph, L) -> None:
     for k in (1, 2, 3):
         m_k = sig(f"m_fuel_{k}", call("fuel_newton_step", m_k, bmep, fmep * 1000, 0, Nf, Vd, Ta, S("P_amb"), S("phi"),
                                       *effs), "kg/s")
-    m_f = sig("m_fuel", sp.Max(m_k, 0) * running, "kg/s")
+    # overrun: less fuel below zero load, none below minus the motoring MEP (fuel cut-off)
+    m_f = sig("m_fuel", call("overrun_fuel_flow", m_k, demand, Nf, Vd, *effs) * running, "kg/s")
     pmep = sig("PMEP_Pa", call("pmep_of_fuel", m_k, Vd, Nf, Ta, S("P_amb"), S("phi")) * running, "Pa")
+    # what the engine delivers: the demand, or its motoring torque when motored (the brakes take the rest)
+    delivered = sig("BMEP", call("delivered_bmep", demand, fmep * 1000, 0, pmep), "Pa")
+    sig("torque_brake", delivered * Vd / (4 * sp.pi), "N m")
+    # the fired cylinders' air: gas-side heat falls away with the fuel in overrun
     m_air = sig("m_air", call("air_mass_flow", m_f, S("phi")), "kg/s")
+    # the air through the engine: at a negative demand the throttle stays where it is at zero load
+    m_exh = sig("m_exhaust", call("air_mass_flow", sp.Max(m_k, 0), S("phi")) * running + m_f, "kg/s")
     T_ga = sig("T_gas_effective", call("effective_gas_temperature", S("phi"), Ta), "K")
-    Re_g = sig("Re_gas", call("gas_reynolds", sp.Max((m_air + m_f) / nc, S("m_gas_min")), B,
-                              call("gas_viscosity", T_ga)), "")
+    m_gas = (m_air + m_f) / nc
+    Re_g = sig("Re_gas", call("gas_reynolds", sp.Max(m_gas, S("m_gas_min")), B, call("gas_viscosity", T_ga)), "")
+    # below the floor flow of the Reynolds number (fuel cut off in overrun) the heat falls with the burning gas
+    burning = sp.Min(m_gas / S("m_gas_min"), 1)
     k_g = call("gas_conductivity", T_ga)
     Tc = T("coolant")
     spark = call("spark_retard_factor", S("spark_retard"))
@@ -395,14 +407,14 @@ def add_combustion(g: EngineGraph, L) -> None:
     # no combustion, no gas-side heat: with the engine stopped (N = 0) QC1C2 would still give the heat of its
     # floor gas flow, and the exhaust balance a temperature far below absolute zero
     Q_cyl = sig("Q_gas_cylinder", nc * spark * call("q_cylinder", A_cyl / nc, k_g, B, T_ga, Tc, Re_g, S("C1_qc1c2"))
-                * running, "W")
+                * running * burning, "W")
     Q_pt = sig("Q_gas_port", nc * spark * call("q_port", A_pt / nc, k_g, B, T_ga, Tc, Re_g, S("C1_qc1c2"),
-                                               S("C2_qc1c2")) * running, "W")
+                                               S("C2_qc1c2")) * running * burning, "W")
     g.source("gas_cylinder", Q_cyl, _shares_by_potential(sig, "gas_cylinder", cyl, T_ga), "gas",
              "gas-side heat to the combustion chamber (Eq. 3.5), shared by effective area x (T_g,a - T_element)")
     g.source("gas_exhaust_port", Q_pt, _shares_by_potential(sig, "gas_exhaust_port", port, T_ga), "gas",
              "gas-side heat to the exhaust ports (Eq. 3.6), shared by area x (T_g,a - T_element)")
-    brake = sig("brake_power", call("brake_power", N, sp.Max(torque, 0)), "W")
+    brake = sig("brake_power", delivered * Vd * N / 120, "W")
     P_f = fmep * 1000 * Vd * N / 120
     H_r = call("combustion_heat_release", m_f, S("eta_c"), S("Q_LHV"))
     # Eq. 3.22 with inlet enthalpies at ambient; Q_amb is counted by the structure nodes, not here
@@ -411,7 +423,7 @@ def add_combustion(g: EngineGraph, L) -> None:
     sig("fuel_power", m_f * S("Q_LHV"), "W")
     sig("pumping_power", pmep * Vd * N / 120, "W")
     sig("PMEP", pmep / 1000, "kPa")
-    sig("T_exhaust", call("exhaust_temperature", H_ex, sp.Max(m_air + m_f, S("m_gas_min")), Ta) - KELVIN, "degC")
+    sig("T_exhaust", call("exhaust_temperature", H_ex, sp.Max(m_exh, S("m_gas_min")), Ta) - KELVIN, "degC")
 
 
 def viper_engine(dims=None, cylinders: str = "single") -> EngineGraph:

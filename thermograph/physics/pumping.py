@@ -11,6 +11,8 @@ Pressures at the interface are in [Pa], mass flows in [kg/s], engine speed N in
   by a fixed number of Newton steps (an explicit expression for the compiler).
 - :func:`fuel_and_pumping_exact` -- the same loop solved to round-off (numeric only),
   the reference for the error of the fixed-step form.
+- :func:`overrun_fuel_flow`, :func:`delivered_bmep` -- negative torque demands (overrun,
+  motoring): less fuel, then none, and the brake torque the engine can deliver.
 """
 
 from __future__ import annotations
@@ -363,3 +365,67 @@ def pmep_of_fuel(m_f, V_s, N, T_man, P_amb, phi=1.0, eta_v=ETA_V, AFR_s=_fuel.AF
     Thesis Eq. 6.4-6.6.
     """
     return _pmep_of_fuel(m_f, V_s, N, T_man, P_amb, phi, eta_v, AFR_s)[0]
+
+
+def overrun_fuel_flow(m_f0, bmep, N, V_s, eta_c=_fuel.ETA_C_LEAN, eta_gi=_fuel.ETA_GI_ANEDC,
+                      Q_LHV=_fuel.Q_LHV_GASOLINE):
+    """Fuel flow for a brake demand that may be negative (overrun): less fuel, then fuel cut-off.
+
+    Parameters
+    ----------
+    m_f0
+        Fuel flow of the fuel-pumping loop solved at ``max(bmep, 0)``: at zero brake load for
+        a negative demand. [kg/s]
+    bmep
+        Brake MEP the driveline demands, negative when the wheels would drive the engine. [Pa]
+    N
+        Engine speed. [rev/min]
+    V_s
+        Swept volume. [m^3]
+    eta_c, eta_gi, Q_LHV
+        Combustion efficiency [-], gross indicated efficiency [-], lower heating value [J/kg].
+
+    Returns
+    -------
+    Fuel mass flow, >= 0. [kg/s]
+
+    Notes
+    -----
+    ``max(m_f0 + k min(bmep, 0), 0)`` with ``k = V_s N / (120 Q_LHV eta_c eta_gi)`` the
+    fuel per pascal of gross IMEP (Eq. 3.37). For ``bmep >= 0`` it is ``m_f0``: the
+    thesis's model (Eq. 3.35-3.37, 6.4-6.6) unchanged. Below zero load the throttle is held
+    where it is at zero load, so PMEP keeps its zero-load value and the indicated work,
+    and the fuel, fall with the demand (Eq. 3.35 with a negative BMEP). At
+    ``bmep = -(FMEP + PMEP)``, minus the motoring MEP, the fuel reaches zero: a fuel
+    cut-off; below it the engine is motored and the vehicle's brakes take the rest
+    (:func:`delivered_bmep`). The thesis's cycles have no overrun (its aNEDC holds
+    torque >= 0 for an eddy-current dynamometer, Section 1.1), so this extension is
+    thermograph's: it makes an engine fuelled by its demand stop burning fuel where the
+    wheels drive it, as a vehicle's engine management does.
+    """
+    k = _fuel.fuel_mass_flow(1.0, V_s, N, eta_c, eta_gi, Q_LHV)
+    return m.maximum(m_f0 + k * m.minimum(bmep, 0.0), 0.0)
+
+
+def delivered_bmep(bmep, fmep, amep, pmep):
+    """Brake MEP the engine delivers: the demand, or minus its motoring MEP when it is motored.
+
+    Parameters
+    ----------
+    bmep
+        Brake MEP the driveline demands (negative in overrun). [Pa]
+    fmep, amep, pmep
+        Friction, auxiliary and pumping MEP of the motored engine. [Pa]
+
+    Returns
+    -------
+    ``max(bmep, -(fmep + amep + pmep))``. [Pa]
+
+    Notes
+    -----
+    Eq. 3.35 with zero gross indicated work: a motored engine absorbs its friction and
+    pumping work and no more; a more negative demand is braking that the vehicle's brakes
+    (or a dynamometer) supply. Equal to the demand whenever fuel flows
+    (:func:`overrun_fuel_flow`).
+    """
+    return m.maximum(bmep, -(fmep + amep + pmep))

@@ -7,16 +7,18 @@ Cycle energies [kJ] come from the solver's exact energy integrals where the
 thermal network has them (friction work, heat to the coolant and the ambient,
 the node-group audit; see :mod:`thermograph.simulate.balances`) and from the
 trapezoidal rule on the output samples for engine-level signals the network
-does not integrate (brake work from the inputs ``N`` [rev/min] and ``torque``
-[N m]; fuel, pumping and exhaust from the signals ``fuel`` [g/s] and
-``fuel_power``, ``pumping_power``, ``exhaust_power`` [W] when the engine
-defines them; absent ones are null).
+does not integrate (brake work from the signal ``brake_power`` [W], or from the
+inputs ``N`` [rev/min] and ``torque`` [N m] for an engine without it; fuel,
+pumping and exhaust from the signals ``fuel`` [g/s] and ``fuel_power``,
+``pumping_power``, ``exhaust_power`` [W] when the engine defines them; absent
+ones are null). In overrun ``brake`` is negative, ``motoring`` is the work the
+wheels put into the engine and ``vehicle_brakes`` the braking it could not absorb.
 
 Keys required by DESIGN.md: ``duration_s``, ``fuel_g``, ``energy``
 (``closure_relative``, ``fuel``, ``brake``, ``friction``, ``pumping``,
 ``coolant``, ``exhaust``, ``ambient`` in kJ), ``friction_kJ`` by group,
 ``final`` (``T_degC`` by node, ``FMEP_kPa`` by group). Further keys:
-``fuel_utilisation`` (thesis Figure 6.10, Section 6.3.3), ``friction``
+``fuel_utilisation`` (thesis Figure 6.10, Section 6.3.3), ``fuel_cut_s``, ``friction``
 (per term and group at the last sample and over the cycle, Figures 4.8-4.9),
 ``groups`` (energy audit of every node group), ``oil_heat_sources``
 (Figure 5.10), ``film_heat`` (Figure 5.12), ``key_nodes``, ``warm_up`` (when each key node first
@@ -120,14 +122,45 @@ def _heat_into(terms, graph, select) -> float:
     return total
 
 
-def _fuel_utilisation(energy) -> dict | None:
-    """Fuel energy split as in Figure 6.10: brake, friction, pumping and the rest (losses) [kJ, %]."""
+def _brake_work(t, obs, inputs) -> dict | None:
+    """Brake work [J]: ``net`` (signed), ``delivered`` (positive part), ``motoring`` (work the wheels or a
+    dynamometer put into the engine, >= 0) and ``vehicle_brakes`` (braking demanded beyond the motored engine's
+    drag, >= 0; None without the demand).
+
+    The engine's own ``brake_power`` signal [W] when it has one (it knows its motoring torque in overrun),
+    else the inputs ``N`` [rev/min] and ``torque`` [N m] taken as delivered."""
+    demand = None
+    if "N" in inputs and "torque" in inputs:
+        demand = 2 * math.pi * inputs["N"] / 60 * inputs["torque"]
+    power = obs.get("brake_power", demand)
+    if power is None:
+        return None
+    out = {"net": _integral(t, power), "delivered": _integral(t, np.maximum(power, 0.0)),
+           "motoring": _integral(t, np.maximum(-power, 0.0)),
+           "vehicle_brakes": None if demand is None else _integral(t, np.maximum(power - demand, 0.0))}
+    scale = 1e-9 * (out["delivered"] + out["motoring"] + 1.0)  # round-off where the engine meets the demand
+    return {k: (0.0 if v is not None and abs(v) < scale else v) for k, v in out.items()}
+
+
+def _fuel_cut_time(t, obs, inputs) -> float | None:
+    """Time [s] the engine turns with its fuel cut off (overrun, a motored test)."""
+    if "fuel" not in obs or "N" not in inputs:
+        return None
+    return _integral(t, ((obs["fuel"] <= 0.0) & (inputs["N"] > 0.0)).astype(float))
+
+
+def _fuel_utilisation(energy, delivered) -> dict | None:
+    """Fuel energy split as in Figure 6.10: brake, friction, pumping and the rest (losses) [kJ, %].
+
+    The brake part is the work delivered (the positive part of the brake power); work put in by the wheels
+    while the engine is motored pays for some friction and pumping, so it adds to the losses' side:
+    ``losses = fuel + motoring - brake - friction - pumping``."""
     fuel = energy["fuel"]
     if not fuel:
         return None
-    parts = {"brake": energy["brake"], "friction": energy["friction"], "pumping": energy["pumping"]}
+    parts = {"brake": delivered, "friction": energy["friction"], "pumping": energy["pumping"]}
     used = {k: v for k, v in parts.items() if v is not None}
-    used["losses"] = fuel - sum(used.values())
+    used["losses"] = fuel + (energy.get("motoring") or 0.0) - sum(used.values())
     return {"fuel_kJ": fuel, "kJ": used, "percent": {k: 100.0 * v / fuel for k, v in used.items()}}
 
 
@@ -179,9 +212,7 @@ def engine_summary(result, cycle=None, start=None) -> dict:
     if start is not None:
         out["start"] = str(start)
     inputs = dict(zip(model.inputs, result.U))
-    brake = None
-    if "N" in inputs and "torque" in inputs:
-        brake = _integral(t, 2 * math.pi * inputs["N"] / 60 * inputs["torque"])
+    brake = _brake_work(t, obs, inputs)
     work = friction_work(result)
     friction_by_group = {grp: 0.0 for grp in FRICTION_GROUPS}
     for fr in g.frictions.values():
@@ -202,7 +233,9 @@ def engine_summary(result, cycle=None, start=None) -> dict:
         "closure_kJ": a.closure / 1e3,
         "throughput_kJ": a.throughput / 1e3,
         "fuel": sig("fuel_power"),
-        "brake": brake / 1e3 if brake is not None else None,
+        "brake": brake["net"] / 1e3 if brake else None,
+        "motoring": brake["motoring"] / 1e3 if brake else None,
+        "vehicle_brakes": brake["vehicle_brakes"] / 1e3 if brake and brake["vehicle_brakes"] is not None else None,
         "friction": friction / 1e3,
         "pumping": sig("pumping_power"),
         "coolant": coolant,
@@ -210,7 +243,8 @@ def engine_summary(result, cycle=None, start=None) -> dict:
         "ambient": ambient,
         "storage": sum(a.storage.values()) / 1e3,
     }
-    out["fuel_utilisation"] = _fuel_utilisation(out["energy"])
+    out["fuel_utilisation"] = _fuel_utilisation(out["energy"], brake["delivered"] / 1e3 if brake else None)
+    out["fuel_cut_s"] = _fuel_cut_time(t, obs, inputs)
     out["friction_kJ"] = {k: v / 1e3 for k, v in friction_by_group.items()}
     out["friction_kJ"]["rubbing"] = sum(friction_by_group.get(k, 0.0) for k in RUBBING) / 1e3
     out["friction_kJ"]["total"] = friction / 1e3
@@ -241,6 +275,14 @@ def engine_summary(result, cycle=None, start=None) -> dict:
     for k in ("pumping", "exhaust"):
         if out["energy"][k] is None:
             notes.append(f"The engine defines no {k}_power signal: {k} energy is not reported.")
+    e = out["energy"]
+    if e["motoring"]:
+        notes.append(f"The engine was motored (negative brake torque) and took {e['motoring']:.4g} kJ from the "
+                     f"wheels or the dynamometer; its fuel was cut off for {out['fuel_cut_s'] or 0:.4g} s."
+                     + (" The fuel utilisation counts that work beside the fuel." if e["fuel"] else ""))
+    if e["vehicle_brakes"]:
+        notes.append(f"The cycle asks for {e['vehicle_brakes']:.4g} kJ more braking than the motored engine "
+                     "absorbs (its friction and pumping): the vehicle's brakes take it.")
     inexact = [name for name, grp in out["groups"].items() if not grp["exact"]]
     if inexact:
         notes.append("Groups with mass flows to other groups or a share of a heat source that depends on "

@@ -87,7 +87,12 @@ def energy_rows(s) -> list[dict]:
     labels = {"fuel": "fuel energy", "brake": "brake work", "friction": "friction work",
               "pumping": "pumping work", "coolant": "heat into the coolant", "exhaust": "exhaust energy",
               "ambient": "heat to the ambient", "storage": "heat stored in the engine"}
-    return [{"quantity": k, "label": lab, **num(s, "kJ", "energy", k)} for k, lab in labels.items()]
+    rows = [{"quantity": k, "label": lab, **num(s, "kJ", "energy", k)} for k, lab in labels.items()]
+    # overrun or a motored test only: brake work is then negative in part
+    extra = {"motoring": "work the wheels put into the motored engine",
+             "vehicle_brakes": "braking beyond the motored engine's drag (vehicle brakes)"}
+    return rows + [{"quantity": k, "label": lab, **num(s, "kJ", "energy", k)} for k, lab in extra.items()
+                   if s["energy"].get(k)]
 
 
 def closure_rows(s) -> list[dict]:
