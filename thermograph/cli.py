@@ -59,6 +59,26 @@ def _schedule(model, cycle_spec: str, start: str, ambient_degC: float = DEFAULT_
     return cycle, sched, T_start
 
 
+def _with_cycle_boundaries(graph, cycle_spec: str, cycle_cell: str | None):
+    """The graph with the boundaries a cycle imposes: a ``T_coolant_imposed`` column (the ``plunge``) holds the bulk
+    coolant to its trace (:func:`thermograph.studies.transforms.with_imposed_coolant`, as the bulk-vs-local study
+    does). Returns the graph and the name of the imposed column, or None."""
+    from thermograph.engine.cycles import get_cycle
+    from thermograph.studies.transforms import with_imposed_coolant
+    try:
+        cycle = get_cycle(cycle_spec)
+    except ThermographError:
+        return graph, None  # _schedule reports it with its cell
+    if "T_coolant_imposed" not in cycle:
+        return graph, None
+    try:
+        return with_imposed_coolant(graph), "T_coolant_imposed"
+    except ThermographError as exc:
+        where = cycle_cell or f"cycle {cycle_spec}"
+        raise ThermographError(f"the cycle imposes the coolant temperature (T_coolant_imposed), but {exc.message}",
+                               location=where) from None
+
+
 def get_cycle_point(spec: str) -> dict:
     """Inputs of a conditioning point ``fixed:RPM:NM`` (the fully warm state of a hot start)."""
     parts = str(spec).split(":")
@@ -81,9 +101,16 @@ def cmd_run(args) -> int:
     op = graph.metadata.get("operating", {})
     cycle_spec = args.cycle or op.get("cycle", "anedc")
     start = args.start or str(op.get("start", "cold"))
+    graph, imposed = _with_cycle_boundaries(graph, cycle_spec, None if args.cycle else _CELLS.get("operating cycle"))
+    if imposed and not args.start:
+        start = "hot"  # a coolant plunge is a test of the fully warm engine (thesis Section 4.8)
     model = compile_graph(graph)
     cycle, sched, T_start = _schedule(model, cycle_spec, start, op.get("ambient_degC", DEFAULT_AMBIENT_DEGC),
                                       cycle_cell=None if args.cycle else _CELLS.get("operating cycle"))
+    if imposed and not args.quiet:
+        print(f"thermograph: the cycle imposes the coolant temperature ({imposed}): the coolant follows it"
+              + ("; starting fully warm at the cycle's first point (--start to change)" if not args.start else ""),
+              file=sys.stderr)
     if not args.quiet:
         print(f"thermograph: {graph.name}: {model.n} states, {len(model.algebraic_nodes)} algebraic nodes "
               f"({'cached' if model.info.cached else 'compiled'} in {model.info.seconds:.2f} s); "
@@ -92,7 +119,9 @@ def cmd_run(args) -> int:
                       (args.workbook, cycle_spec))
     from thermograph.errors import SimulationError
     hot = None
-    if T_start == "hot" and op.get("hot_start"):
+    if T_start == "hot" and imposed:
+        hot = {}  # fully warm at the cycle's own first inputs, the warm coolant of its trace included
+    elif T_start == "hot" and op.get("hot_start"):
         point = get_cycle_point(op["hot_start"])
         hot = {k: v for k, v in point.items() if k in model.inputs}
     from thermograph.report.progress import ProgressBar

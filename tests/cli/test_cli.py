@@ -127,3 +127,19 @@ def test_quiet_still_says_why_a_run_failed(tmp_path, capsys, monkeypatch):
                  "--quiet"])
     err = capsys.readouterr().err
     assert code == 1 and "physical bound violated" in err, err
+
+
+def test_run_plunge_holds_the_coolant_to_the_trace_from_a_fully_warm_start(tmp_path, capsys):
+    # the plunge cycle carries T_coolant_imposed: a 60 K fall from 90 degC at 300-315 s (engine.cycles.plunge);
+    # run holds the bulk coolant to it (as the bulk-vs-local study does) and, with no --start, starts fully warm
+    import csv
+    assert main(["run", "viper", "--cycle", "plunge", "--out", str(tmp_path)]) == 0
+    assert "imposes the coolant temperature" in capsys.readouterr().err
+    rows = list(csv.DictReader((tmp_path / "timeseries.csv").open()))
+    T = {int(float(r["time_s"])): float(r["T:coolant"]) for r in rows}
+    F = {int(float(r["time_s"])): float(r["FMEP:total"]) for r in rows}
+    assert T[0] == pytest.approx(90.0, abs=1.0)   # fully warm at the trace's 90 degC (0.5 s lag of the hold)
+    assert T[315] == pytest.approx(30.0, abs=2.5)  # the trace's bottom, 90 - 60 degC
+    assert F[330] > F[299] + 3.0                    # friction rises with the cold liner (thesis Section 4.8)
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["start"] == "hot" and s["energy"]["closes"]
