@@ -247,7 +247,9 @@ def test_equations_print_as_text_and_latex():
     assert "energy balance of film node film" in text
     assert "P:main_bearings" in text and "solved by Newton's method" in text
     latex = balance_text(model.system, "liner", "latex")
-    assert r"\frac{d}{d t} T_{liner}" in latex
+    assert r"\frac{d}{d t} T_{\mathrm{liner}}" in latex
+    # names print whole (sympy would make A_liner "A sub liner" and Nu_gallery a Greek Nu), factors dotted
+    assert r"\mathrm{A\_liner}" in latex and r"\cdot" in latex
     # the parameters the balance uses are listed with formula and value
     assert "A_liner = 0.05*pi*bore = 0.0137445 m^2" in balance_text(model.system, "liner", "text")
 

@@ -7,10 +7,31 @@ temperatures), term by term, with the values of the parameters it uses.
 from __future__ import annotations
 
 import sympy as sp
+from sympy.printing.latex import LatexPrinter
 
 from thermograph.compile.equations import SymbolicSystem
 from thermograph.errors import GraphError
 from thermograph.graph import TIME, temperature_symbol
+
+
+class _LatexNames(LatexPrinter):
+    """sympy's LaTeX with the model's names kept whole: sympy splits ``Nu_gallery`` into a Greek N with subscript
+    "gallery" and ``MAIN_GAL_LEN`` into MAIN with "GAL LEN"; here every name prints as written (upright, underscores escaped),
+    a node temperature ``T_<node>`` as T with the node as its subscript, and products with a centred dot."""
+
+    def __init__(self):
+        super().__init__({"mul_symbol": "dot"})
+
+    def _deal_with_super_sub(self, string, style="plain"):
+        name = string.replace("_", r"\_")
+        if string.startswith("T_") and len(string) > 2:
+            return r"T_{\mathrm{%s}}" % name[3:]
+        return string if len(string) == 1 else r"\mathrm{%s}" % name
+
+
+def latex(expr) -> str:
+    """``expr`` as LaTeX in the model's names (:class:`_LatexNames`)."""
+    return _LatexNames().doprint(expr)
 
 
 def balance(system: SymbolicSystem, node: str) -> tuple[sp.Eq, dict[str, sp.Expr]]:
@@ -51,13 +72,13 @@ def balance_text(system: SymbolicSystem, node: str, fmt: str = "text") -> str:
     eq, terms = balance(system, node)
     g = system.graph
     kind = g.nodes[node].kind
-    pr = sp.latex if fmt == "latex" else sp.sstr
+    pr = latex if fmt == "latex" else sp.sstr
     lines = []
     if fmt == "latex":
         lines.append(f"% energy balance of {kind} node {node} [W]")
-        lines.append(sp.latex(eq))
+        lines.append(latex(eq))
         for name, expr in terms.items():
-            lines.append(f"% {name}: " + sp.latex(expr))
+            lines.append(f"% {name}: " + latex(expr))
     else:
         lines.append(f"energy balance of {kind} node {node} [W]:")
         lines.append(f"  {sp.sstr(eq.lhs)} = {' + '.join(names for names in terms) or '0'}")
@@ -66,7 +87,7 @@ def balance_text(system: SymbolicSystem, node: str, fmt: str = "text") -> str:
     alg = {a.name: a for a in system.algebraic}
     if node in alg and alg[node].explicit is not None:
         sol = alg[node].explicit
-        lines.append(("% closed form: " + sp.latex(sp.Eq(temperature_symbol(node), sol))) if fmt == "latex"
+        lines.append(("% closed form: " + latex(sp.Eq(temperature_symbol(node), sol))) if fmt == "latex"
                      else f"  closed form: T_{node} = {sp.sstr(sol)}")
     elif node in alg:
         lines.append("% solved by Newton's method" if fmt == "latex" else "  solved by Newton's method")

@@ -4,7 +4,8 @@ sympy's presentation printer splits names at underscores into sub- and
 superscripts (``cp_oil`` becomes cp with subscript oil, ``T_bearing_film``
 becomes T with subscript "bearing film"), which hides the names of the model.
 Here names are printed as they are in the workbook, except that a node
-temperature ``T_<node>`` shows the node name as the subscript of T.
+temperature ``T_<node>`` shows the node name as the subscript of T, and factors are
+joined by a centred dot.
 """
 
 from __future__ import annotations
@@ -56,6 +57,7 @@ class _Printer(MathMLPresentationPrinter):
 
 def to_mathml(expr, display: str = "block") -> str:
     """``expr`` (a sympy expression or equation) as a ``<math>`` element (text, XML-escaped by the printer)."""
-    body = _Printer({"mat_symbol_style": "plain"}).doprint(sp.sympify(expr) if not isinstance(expr, sp.Basic)
+    # a visible dot between factors: the names are words, and side by side they would read as one
+    body = _Printer({"mat_symbol_style": "plain", "mul_symbol": "dot"}).doprint(sp.sympify(expr) if not isinstance(expr, sp.Basic)
                                                            else expr)
     return f'<math xmlns="{_NS}" display="{display}">{body}</math>'

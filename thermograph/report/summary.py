@@ -19,6 +19,7 @@ Keys required by DESIGN.md: ``duration_s``, ``fuel_g``, ``energy``
 ``coolant``, ``exhaust``, ``ambient`` in kJ), ``friction_kJ`` by group,
 ``final`` (``T_degC`` by node, ``FMEP_kPa`` by group). Further keys:
 ``fuel_utilisation`` (thesis Figure 6.10, Section 6.3.3), ``fuel_cut_s``, ``friction``
+(and ``friction_heat_outside_kJ``, the work of terms whose heat enters no node)
 (per term and group at the last sample and over the cycle, Figures 4.8-4.9),
 ``groups`` (energy audit of every node group), ``oil_heat_sources``
 (Figure 5.10), ``film_heat`` (Figure 5.12), ``key_nodes``, ``warm_up`` (when each key node first
@@ -252,6 +253,8 @@ def engine_summary(result, cycle=None, start=None) -> dict:
                   (*FRICTION_GROUPS, "rubbing", "total")}
     out["final"] = {"T_degC": result.final_temperatures(), "FMEP_kPa": final_fmep}
     out["friction"] = _friction_distribution(g, obs, work)
+    # work done on something outside the model (the fuel pump's load): in the friction total, in no group
+    out["friction_heat_outside_kJ"] = {fr.name: work[fr.name] / 1e3 for fr in g.frictions.values() if not fr.heat_to}
     out["key_nodes"] = key_nodes(g)
     out["warm_up"] = warm_up(result, out["key_nodes"])
     out["groups"] = group_audit(result, terms)

@@ -22,7 +22,7 @@ import numpy as np
 from thermograph.simulate.balances import Term, algebraic_flow_energy, cumulative, group_of
 
 #: Label of heat carried out of the films by their oil flow.
-CARRIED_BY_OIL = "carried away by the oil"
+CARRIED_BY_OIL = "net heat carried away by the oil"
 
 
 def oil_group(graph) -> str | None:
