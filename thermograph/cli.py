@@ -107,6 +107,11 @@ def cmd_run(args) -> int:
     model = compile_graph(graph)
     cycle, sched, T_start = _schedule(model, cycle_spec, start, op.get("ambient_degC", DEFAULT_AMBIENT_DEGC),
                                       cycle_cell=None if args.cycle else _CELLS.get("operating cycle"))
+    if T_start != "hot" and not args.quiet:
+        own = model.initial_overrides(sched.matrix(model.inputs, model.input_nominal, 0.0), model.switch_initial)
+        if own:
+            print("thermograph: nodes with their own start temperature (Nodes 'initial'), not the soak: "
+                  + ", ".join(f"{k} {v - KELVIN:.1f} degC" for k, v in own.items()), file=sys.stderr)
     if imposed and not args.quiet:
         print(f"thermograph: the cycle imposes the coolant temperature ({imposed}): the coolant follows it"
               + ("; starting fully warm at the cycle's first point (--start to change)" if not args.start else ""),
@@ -302,8 +307,9 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("run", help="simulate an engine over a cycle and write timeseries, summary and reports")
     r.add_argument("workbook", help="engine workbook (.xlsx) or 'demo'")
     r.add_argument("--cycle", help="anedc, nedc, anedc-stop-start, plunge, fixed:RPM:NM:SECONDS or FILE.csv")
-    r.add_argument("--start", help="cold, hot or a start temperature in degC (a soak: every node and the test "
-                                   "cell at that temperature; default: the workbook's Operating sheet)")
+    r.add_argument("--start", help="cold, hot or a start temperature in degC (a soak: the test cell and every node "
+                                   "without its own Nodes 'initial' at that temperature; default: the workbook's "
+                                   "Operating sheet)")
     r.add_argument("--out", default="out", help="output folder (default ./out)")
     r.add_argument("--quiet", action="store_true", help="print nothing but errors")
     r.add_argument("--method", default=RUN_METHODS[0], choices=RUN_METHODS,

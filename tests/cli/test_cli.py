@@ -143,3 +143,24 @@ def test_run_plunge_holds_the_coolant_to_the_trace_from_a_fully_warm_start(tmp_p
     assert F[330] > F[299] + 3.0                    # friction rises with the cold liner (thesis Section 4.8)
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["start"] == "hot" and s["energy"]["closes"]
+
+
+def test_a_soak_start_names_the_nodes_that_keep_their_own_start_temperature(tmp_path, capsys):
+    # Nodes 'initial' overrides the run's start (schema: "own start temperature, else the run's start"); a
+    # --start soak says which nodes it does not reach, and they start where the workbook says
+    import csv
+
+    import openpyxl
+    wb_path = tmp_path / "engine.xlsx"
+    assert main(["new", str(wb_path)]) == 0
+    wb = openpyxl.load_workbook(wb_path)
+    ws = wb["Nodes"]
+    head = [c.value for c in ws[1]]
+    row = next(r for r in range(2, ws.max_row + 1) if ws.cell(r, head.index("name") + 1).value == "sump")
+    ws.cell(row, head.index("initial [K]") + 1, 303.15)
+    wb.save(wb_path)
+    out = tmp_path / "out"
+    assert main(["run", str(wb_path), "--start", "-7", "--cycle", "fixed:1500:20:10", "--out", str(out)]) == 0
+    assert "own start temperature (Nodes 'initial'), not the soak: sump 30.0 degC" in capsys.readouterr().err
+    first = next(csv.DictReader((out / "timeseries.csv").open()))
+    assert float(first["T:sump"]) == pytest.approx(30.0) and float(first["T:block"]) == pytest.approx(-7.0)

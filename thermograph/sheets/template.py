@@ -41,7 +41,6 @@ def example_graph() -> EngineGraph:
     g.fluid("sump", 4.5 * sp.Integer(2000), 2000, "oil", "sump oil")
     g.stream("gallery", 2000, "mean", "oil", "main oil gallery")
     g.boundary("ambient", T_amb, description="surrounding air")
-    g.set_initial("sump", 293.15)
     g.convection("block_air", "block", "ambient", area=0.5, h=10, group="ambient",
                  description="natural convection to the air (thesis Section 3.8)")
     g.resistance("radiator", "block", "ambient", sp.Rational(1, 60), group="coolant",
