@@ -62,14 +62,15 @@ def timeseries_table(result, prefixes=TIMESERIES_PREFIXES) -> dict:
     step = -(-len(data) // MAX_TIMESERIES_ROWS) if len(data) > MAX_TIMESERIES_ROWS else 1
     keep = np.unique(np.r_[np.arange(0, len(data), step), len(data) - 1]) if len(data) else np.arange(0)
     rows = [[None if not np.isfinite(x) else float(x) for x in r] for r in data[keep]]
-    return {"columns": cols, "headers": [_header(c, g) for c in cols], "rows": rows, "every": step}
+    return {"columns": cols, "headers": [_header(c, g) for c in cols], "rows": rows, "every": step,
+            "csv_columns": len(frame.columns), "samples": len(data)}
 
 
 def _audit_rows(s) -> list[dict]:
     """Every audit number in one long table (section, group, kind, term, kJ, share, key) for pivoting."""
     out = [{"section": "engine", "group": "", "kind": "energy", "term": r["label"], "share": None, **r}
            for r in tables.energy_rows(s)]
-    out += [{"section": "closure", "group": "", "kind": "throughput" if "throughput" in r["label"] else "closure",
+    out += [{"section": "closure", "group": "", "kind": "throughput" if r["label"].startswith("throughput") else "closure",
              "term": r["label"], "share": None, **r} for r in tables.closure_rows(s)]
     for r in tables.fuel_rows(s):
         out.append({"section": "fuel use", "group": "", "kind": "fuel", "term": r["quantity"],
@@ -116,6 +117,8 @@ def workbook_context(result, summary: dict, equations: list[dict] | None = None)
     run = [{"label": r["label"], "value": r.get("value") if r.get("key") else r.get("text"),
             "unit": r.get("unit", ""), "key": r.get("key", "")} for r in tables.run_rows(s)]
     run += [{"label": r["label"], "value": r["value"], "unit": "", "key": r["key"]} for r in tables.closure_rows(s)]
+    if s.get("fuel_g") is not None:  # the HTML page has it beside the energies
+        run.append({"label": "fuel mass", "value": s["fuel_g"], "unit": "g", "key": "/fuel_g"})
     return {
         "s": s,
         "run": run,
@@ -139,8 +142,19 @@ def workbook_context(result, summary: dict, equations: list[dict] | None = None)
                                if f"FMEP:{g}" in header_of],
         "equations": eq_rows,
         "parameters": sorted(params.values(), key=lambda p: p["name"]),
-        "notes": list(s.get("notes", [])),
+        "notes": list(s.get("notes", [])) + _timeseries_notes(ts),
     }
+
+
+def _timeseries_notes(ts) -> list[str]:
+    """What the Timeseries sheet leaves out of ``timeseries.csv``."""
+    notes = [f"The Timeseries sheet has {len(ts['columns'])} of the {ts['csv_columns']} columns of "
+             "timeseries.csv: time, inputs, signals, temperatures, friction and friction power (the heat flow of "
+             "every link and stream is only in the CSV)."]
+    if ts["every"] > 1:
+        notes.append(f"The Timeseries sheet keeps every {ts['every']}th output sample and the last "
+                     f"({len(ts['rows'])} rows of {ts['samples']}); timeseries.csv has them all.")
+    return notes
 
 
 def write_audit(path, result, summary: dict, template=None, equations=None) -> Path:

@@ -65,6 +65,8 @@ def run_rows(s) -> list[dict]:
             ("cycle", {"text": s.get("cycle", "—"), "value": s.get("cycle")}),
             ("start", {"text": s.get("start", "—"), "value": s.get("start")}),
             ("duration [s]", num(s, "s", "duration_s"))]
+    if s.get("fuel_cut_s"):
+        rows.append(("time with the fuel cut off [s]", num(s, "s", "fuel_cut_s")))
     c = s.get("compile", {})
     rows += [("states / algebraic nodes / energy integrals",
               {"text": f"{c.get('states')} / {c.get('algebraic')} / {c.get('energy_integrals')}", "value": None}),
