@@ -26,7 +26,6 @@ TIMESERIES_PREFIXES = ("T:", "FMEP:", "P:")
 #: Most rows of the workbook's time series: a longer run keeps every k-th sample and the last
 #: (``timeseries.csv`` keeps every sample); a 4 h run at 1 Hz wrote 17 MB and took a minute.
 MAX_TIMESERIES_ROWS = 4000
-_UNITS = {"T:": "degC", "FMEP:": "kPa", "P:": "W", "Q:": "W", "H:": "W", "mdot:": "kg/s", "switch:": "-"}
 
 
 def template_path(name: str = TEMPLATE) -> Path:
@@ -34,35 +33,24 @@ def template_path(name: str = TEMPLATE) -> Path:
     return templates_dir() / name
 
 
-def _header(col: str, graph) -> str:
+def _header(col: str, units: dict) -> str:
     """A time-series column name with its unit in brackets (``T:coolant [degC]``)."""
     if col == "time_s":
         return "time [s]"
-    for prefix, unit in _UNITS.items():
-        if col.startswith(prefix):
-            return f"{col} [{unit}]"
-    if col in graph.inputs:
-        unit = graph.inputs[col].unit
-        unit = "degC" if col.startswith("T_") and unit == "K" else unit
-        return f"{col} [{unit}]" if unit else col
-    if col == "fuel":
-        return "fuel [g/s]"
-    if col in graph.signals and graph.signals[col][1]:
-        return f"{col} [{graph.signals[col][1]}]"
-    return col
+    return f"{col} [{units[col]}]" if units.get(col) else col
 
 
 def timeseries_table(result, prefixes=TIMESERIES_PREFIXES) -> dict:
     """Headers (with units) and rows of the time series for the workbook: time, inputs, signals and the
     columns whose names start with ``prefixes``; heat flows of single links stay in ``timeseries.csv``."""
     frame = result.frame()
-    g = result.model.graph
     cols = [c for c in frame.columns if c == "time_s" or c.startswith(prefixes) or ":" not in c]
     data = frame[cols].to_numpy(dtype=float)
     step = -(-len(data) // MAX_TIMESERIES_ROWS) if len(data) > MAX_TIMESERIES_ROWS else 1
     keep = np.unique(np.r_[np.arange(0, len(data), step), len(data) - 1]) if len(data) else np.arange(0)
     rows = [[None if not np.isfinite(x) else float(x) for x in r] for r in data[keep]]
-    return {"columns": cols, "headers": [_header(c, g) for c in cols], "rows": rows, "every": step,
+    units = result.units()
+    return {"columns": cols, "headers": [_header(c, units) for c in cols], "rows": rows, "every": step,
             "csv_columns": len(frame.columns), "samples": len(data)}
 
 

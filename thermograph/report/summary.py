@@ -24,7 +24,8 @@ Keys required by DESIGN.md: ``duration_s``, ``fuel_g``, ``energy``
 ``groups`` (energy audit of every node group), ``oil_heat_sources``
 (Figure 5.10), ``film_heat`` (Figure 5.12), ``key_nodes``, ``warm_up`` (when each key node first
 reaches 20, 40, 60, 80 and 90 degC: :func:`warm_up`), ``phases``, ``solver``,
-``compile``, ``events``, ``bounds``, ``audit_kJ``, ``notes``.
+``compile``, ``events``, ``bounds``, ``audit_kJ``, ``timeseries_units`` (the unit of every column of
+``timeseries.csv``), ``notes``.
 """
 
 from __future__ import annotations
@@ -262,6 +263,7 @@ def engine_summary(result, cycle=None, start=None) -> dict:
     out["oil_heat_sources"] = {k: v for k, v in oil.items() if k != "series"} if oil else None
     film = film_heat_destinations(result, terms)
     out["film_heat"] = {k: v for k, v in film.items() if k != "power"} if film else None
+    out["timeseries_units"] = result.units()  # timeseries.csv's headers are bare names (DESIGN.md)
     out["solver"] = result.stats.as_dict()
     out["compile"] = {"cached": model.info.cached, "seconds": model.info.seconds, "states": model.n,
                       "algebraic": len(model.algebraic_nodes), "signals": len(model.signals), "energy_integrals": model.q}

@@ -100,6 +100,23 @@ class Result:
             cols[f"switch:{name}"] = self.S[i]
         return pd.DataFrame(cols)
 
+    def units(self) -> dict[str, str]:
+        """The unit of every column of :meth:`frame` (``timeseries.csv``), in its order."""
+        g = self.model.graph
+        prefix_units = {"T:": "degC", "Q:": "W", "P:": "W", "FMEP:": "kPa", "mdot:": "kg/s", "H:": "W"}
+        out = {"time_s": "s"}
+        for prefix in prefix_units:
+            out.update({k: prefix_units[prefix] for k in self.observables if k.startswith(prefix)})
+        signals = g.signal_rows()
+        for k in self.observables:
+            if ":" not in k:
+                out[k] = "g/s" if k == "fuel" else (signals[k][1] if k in signals else "")
+        for name in self.model.inputs:
+            unit = g.inputs[name].unit if name in g.inputs else ""
+            out[name] = "degC" if name.startswith("T_") and unit == "K" else unit
+        out.update({f"switch:{name}": "" for name in self.model.switches})
+        return out
+
     def to_csv(self, path) -> Path:
         """Write the frame as CSV atomically (temporary file, then rename)."""
         return atomic_write_text(path, self.frame().to_csv(index=False, float_format="%.10g"))
