@@ -74,3 +74,29 @@ def test_page_and_workbook(cli_summary, hostile_run, tmp_path):
     assert brake[4] == pytest.approx(cli_summary["energy"]["brake"], rel=1e-15)
     assert brake[5] == pytest.approx(hostile["energy"]["brake"], rel=1e-15)
     assert len(wb["Energies"]._charts) == 1
+
+
+def test_each_run_keeps_its_colour_on_every_panel_and_frames_must_be_a_mapping(cli_summary):
+    import re
+
+    import numpy as np
+    from thermograph.report.compare import render_comparison
+    t = np.arange(5.0)
+    frames = {"a": {"time_s": t, "T:x": t, "T:y": t}, "b": {"time_s": t, "T:y": t + 1},
+              "c": {"time_s": t, "T:x": t + 2, "T:y": t + 2}}
+    html = render_comparison([cli_summary] * 3, ["a", "b", "c"], frames, signals=["T:x", "T:y"])
+    panels = html.split("<svg")[1:]
+    assert len(panels) == 2
+    # run c is drawn in the same colour on the panel that lacks run b as on the one that has it: the palette's
+    # third colour (plots.palette over a, b, c); b's second colour only where b is
+    from thermograph.report.plots import palette
+    col = palette(["a", "b", "c"])
+    strokes = [set(re.findall(r"stroke: ?(#[0-9a-f]{6})", p)) for p in panels]
+    assert col["c"] in strokes[0] and col["c"] in strokes[1]
+    assert col["b"] not in strokes[0] and col["b"] in strokes[1]
+    with pytest.raises(ThermographError, match="a dict"):
+        render_comparison([cli_summary] * 3, ["a", "b", "c"], list(frames.values()), signals=["T:x"])
+    # a relative closure has no percent difference (it is round-off); the run-level keys read as names
+    table = comparison([cli_summary, cli_summary], ["a", "b"])
+    assert _row(table, "/energy/closure_relative")["delta_percent"] == [None, None]
+    assert _row(table, "/duration_s")["quantity"] == "duration"

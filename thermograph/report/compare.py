@@ -53,9 +53,14 @@ def _expand(summaries, path):
     return [(*path[:i], k, *path[i + 1:]) for k in keys]
 
 
+#: Plain names of the run-level keys (the others are node, group and term names).
+_NAMES = {"duration_s": "duration", "fuel_g": "fuel mass", "closure_relative": "energy closure, relative",
+          "vehicle_brakes": "vehicle brakes"}
+
+
 def _label(section, path):
     if section in ("energy", "run"):
-        return path[-1]
+        return _NAMES.get(path[-1], path[-1])
     if section == "time to 90 degC":
         return path[-3]
     return path[-2] if section == "node group stored" else path[-1]
@@ -104,7 +109,8 @@ def comparison(summaries: Sequence[Mapping], labels: Sequence[str] | None = None
                 continue
             ref = vals[reference]
             delta = [None if v is None or ref is None else v - ref for v in vals]
-            pct = [None if d is None or not ref else 100.0 * d / abs(ref) for d in delta]
+            # a relative closure is round-off: its ratio between runs means nothing
+            pct = [None if d is None or not ref or unit == "relative" else 100.0 * d / abs(ref) for d in delta]
             rows.append({"section": section, "quantity": _label(section, p), "unit": unit, "key": key,
                          "values": vals, "texts": [fmt(v, unit) for v in vals], "delta": delta,
                          "delta_percent": pct})
@@ -113,6 +119,12 @@ def comparison(summaries: Sequence[Mapping], labels: Sequence[str] | None = None
 
 def _overlay(frames: Mapping[str, object], signals: Sequence[str]) -> dict[str, str]:
     from markupsafe import Markup
+
+    from thermograph.report import plots
+    if not isinstance(frames, Mapping):
+        raise ThermographError(f"frames maps each run's label to its time series (a dict), got a "
+                               f"{type(frames).__name__}")
+    colours = plots.palette([str(k) for k in frames])  # one colour per run on every panel
     figs = {}
     for sig in signals:
         series, times = {}, []
@@ -126,18 +138,17 @@ def _overlay(frames: Mapping[str, object], signals: Sequence[str]) -> dict[str, 
             continue
         unit = "degC" if sig.startswith("T:") else "kPa" if sig.startswith("FMEP:") else ""
         # the runs may have different time bases: plot each on its own
-        figs[sig] = Markup(_multi_time_lines(times, series, f"{sig} [{unit}]" if unit else sig))
+        figs[sig] = Markup(_multi_time_lines(times, series, f"{sig} [{unit}]" if unit else sig, colours))
     return figs
 
 
-def _multi_time_lines(times, series, ylabel):
+def _multi_time_lines(times, series, ylabel, col):
     import matplotlib as mpl
 
     from thermograph.report import plots
     with mpl.rc_context(plots.RC):
         fig = plots.figure(w=6.4, h=3.0)
         ax = fig.add_subplot()
-        col = plots.palette(list(series))
         for t, (name, y) in zip(times, series.items()):
             tt, yy = plots.thin(t, y)
             ax.plot(tt, yy, lw=1.3, color=col[name], label=name)
