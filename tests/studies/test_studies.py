@@ -52,6 +52,9 @@ def test_every_study_writes_study_json_table_plots_and_page(demo_results):
         assert len(svgs) == len(r.plots) >= 1 and all(p.read_text().startswith("<svg") for p in svgs)
         page = (out / name / "study.html").read_text()
         assert "<script" not in page and str(escape(r.title)) in page
+        # docstring literals render as code, not as reStructuredText markup; each plot's caption names its file
+        assert "``" not in page, name
+        assert all(f"{stem}.svg)" in page or f">{stem}.svg<" in page for stem in r.plots), name
         assert not list((out / name).glob(".*.tmp"))  # atomic writes leave no temporary files
 
 

@@ -29,13 +29,28 @@ def table_csv(columns, rows) -> str:
     return buf.getvalue()
 
 
+def inline_code(text: str) -> Markup:
+    """A docstring sentence as HTML: escaped, its ``literal`` spans (reStructuredText) as ``<code>``."""
+    parts = str(text).split("``")
+    return Markup("").join(Markup("<code>{}</code>").format(p) if i % 2 else Markup.escape(p)
+                           for i, p in enumerate(parts))
+
+
+def _caption(stem: str, plot) -> str:
+    """A plot's title (the study's words) and the SVG file it is also written to."""
+    title = plot.args[3] if getattr(plot, "args", None) and len(plot.args) > 3 and plot.args[3] else ""
+    return f"{title} ({stem}.svg)" if title else f"{stem}.svg"
+
+
 def render(result, engine: str = "", svgs: dict | None = None) -> str:
     svgs = {k: draw(v) for k, v in result.plots.items()} if svgs is None else svgs
     env = environment()
     env.filters["cell"] = lambda v: fmt(v) if not isinstance(v, float) else (f"{v:.4g}" if v == v else "—")
+    env.filters["rst"] = inline_code
+    captions = {k: _caption(k, result.plots.get(k)) for k in svgs}
     return env.get_template("study.html.j2").render(
         study=result, engine=engine, rows=result.rows, columns=list(result.table[0]), table=list(result.table[1]),
-        plots={k: Markup(v) for k, v in svgs.items()})
+        plots={k: Markup(v) for k, v in svgs.items()}, captions=captions)
 
 
 def write_study(result, out, engine: str = "") -> Path:
