@@ -58,7 +58,7 @@ def test_hostile_engine_audit_by_hand(hostile_run):
     assert s["energy"]["ambient"] == pytest.approx(E_loss / 1e3, rel=1e-4)
     assert hot["storage"] == pytest.approx(2000 * x1 / 1e3, rel=1e-5)
     assert cold["storage"] == pytest.approx(3000 * x2 / 1e3, rel=1e-5)
-    assert s["energy"]["coolant"] == 0.0  # no coolant group
+    assert s["energy"]["coolant"] is None  # no coolant group: nothing to report, not 0 kJ
     for grp in (hot, cold):
         assert grp["exact"] and abs(grp["closure"]) < 1e-9 * s["energy"]["throughput_kJ"]
 

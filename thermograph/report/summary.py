@@ -225,7 +225,9 @@ def engine_summary(result, cycle=None, start=None) -> dict:
     def sig(name):
         return _integral(t, obs[name]) / 1e3 if name in obs else None
 
-    coolant = _heat_into(terms, g, lambda n: n.group == "coolant") / 1e3
+    # an engine without a coolant group has no heat into the coolant to report (None, not 0)
+    has_coolant = any(n.group == "coolant" for n in g.nodes.values())
+    coolant = _heat_into(terms, g, lambda n: n.group == "coolant") / 1e3 if has_coolant else None
     ambient = _heat_into(terms, g, lambda n: n.kind == "boundary" and n.group in ("ambient", "")) / 1e3
     a = result.audit
     out["fuel_g"] = fuel_g
