@@ -363,6 +363,7 @@ def add_charts(wb, spec_ws) -> int:
             ch.x_axis.number_format = ch.y_axis.number_format = "General"  # not the data cells' format
             if kind.startswith(("bar", "col")):
                 ch.x_axis.tickLblPos = "low"  # category labels clear of bars that go negative
+                ch.x_axis.tickLblSkip = 1  # every bar named (LibreOffice otherwise labels every other one)
         ch.width = float(spec.get("width_cm") or 16)
         ch.height = float(spec.get("height_cm") or 8)
         wb[spec["sheet"]].add_chart(ch, str(spec["anchor"]))
