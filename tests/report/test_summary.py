@@ -176,3 +176,21 @@ def test_warm_up_milestones_against_the_matrix_exponential(hostile_run):
     # the summary holds the same document for its key nodes, at the default milestones
     assert s["warm_up"]["thresholds_degC"] == [20.0, 40.0, 60.0, 80.0, 90.0]
     assert set(s["warm_up"]["nodes"]) == set(s["key_nodes"])
+
+
+def test_a_start_colder_than_the_friction_model_was_checked_at_gets_a_note():
+    # the thesis checks the friction model on warm-ups from 20-25 degC (Sections 4.6-4.7, 7.1); a -7 degC soak
+    # extrapolates it, a 25 degC start does not
+    from thermograph.compile import compile_graph
+    from thermograph.engine.cycles import get_cycle
+    from thermograph.engine.demo import demo_engine
+    from thermograph.report.summary import engine_summary
+    from thermograph.simulate import Schedule, simulate
+    model = compile_graph(demo_engine())
+    notes = {}
+    for T in (266.15, 298.15):
+        sched = Schedule.from_cycle(get_cycle("fixed:1500:40:60"))
+        sched.signals["T_amb"] = T
+        notes[T] = [n for n in engine_summary(simulate(model, sched, start=T))["notes"] if "checked against" in n]
+    assert len(notes[266.15]) == 1 and "-7 degC" in notes[266.15][0]
+    assert notes[298.15] == []

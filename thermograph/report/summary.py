@@ -144,6 +144,29 @@ def _brake_work(t, obs, inputs) -> dict | None:
     return {k: (0.0 if v is not None and abs(v) < scale else v) for k, v in out.items()}
 
 
+#: Coldest start the thesis checks the friction model against (warm-ups from 20-25 degC, Sections 4.6-4.7, 7.1);
+#: a start more than 5 K below it gets a note. [degC]
+FRICTION_CHECKED_FROM_DEGC = 20.0
+
+
+def _cold_friction_note(g, obs) -> str | None:
+    """A note when the oil at a rubbing surface starts colder than the friction model was checked at."""
+    nodes = sorted({fr.viscosity_node for fr in g.frictions.values() if fr.viscosity_node
+                    and f"T:{fr.viscosity_node}" in obs})
+    if not nodes or "FMEP:total" not in obs:
+        return None
+    coldest = min(nodes, key=lambda n: float(obs[f"T:{n}"][0]))
+    T0 = float(obs[f"T:{coldest}"][0]) - KELVIN
+    if T0 >= FRICTION_CHECKED_FROM_DEGC - 5.0:
+        return None
+    F = obs["FMEP:total"]
+    return (f"The rubbing surfaces started as cold as {T0:.0f} degC ({coldest}, whose temperature sets a friction "
+            f"term's viscosity), colder than the 20-25 degC warm-ups the friction model was checked against (thesis "
+            f"Sections 4.6-4.7 and 7.1): the peak total FMEP of {float(F.max()):.0f} kPa "
+            f"({float(F.max()) / float(F[-1]):.1f} x its last value) extrapolates the Vogel viscosity and the "
+            "terms' viscosity indices.")
+
+
 def _fuel_cut_time(t, obs, inputs) -> float | None:
     """Time [s] the engine turns with its fuel cut off (overrun, a motored test)."""
     if "fuel" not in obs or "N" not in inputs:
@@ -290,6 +313,9 @@ def engine_summary(result, cycle=None, start=None) -> dict:
     if e["vehicle_brakes"]:
         notes.append(f"The cycle asks for {e['vehicle_brakes']:.4g} kJ more braking than the motored engine "
                      "absorbs (its friction and pumping): the vehicle's brakes take it.")
+    cold = _cold_friction_note(g, obs)
+    if cold:
+        notes.append(cold)
     inexact = [name for name, grp in out["groups"].items() if not grp["exact"]]
     if inexact:
         notes.append("Groups with mass flows to other groups or a share of a heat source that depends on "
