@@ -37,7 +37,9 @@ def _run(graph, start: str):
         _, rpm, nm = str(point).split(":")[:3]
         hot = {"N": float(rpm), "torque": float(nm)}
     result = simulate(model, sched, start=start, hot_inputs=hot)
-    return result, engine_summary(result, cycle=cycle, start=start)
+    summary = engine_summary(result, cycle=cycle, start=start)
+    summary["guard"] = result.guard.as_dict()  # as thermograph run writes it
+    return result, summary
 
 
 def regenerate(out, screenshots: bool = True, log=print) -> list[Path]:
@@ -112,7 +114,8 @@ Regenerate all of them with
     python -m thermograph.report.examples --out reports
 
 (screenshots need Chromium: `apt-get install chromium`). `timeseries.csv` is not kept here
-(its columns are in the Timeseries sheet of `audit.xlsx`); `thermograph run viper --out DIR`
+(its temperatures, friction and signal columns are in the Timeseries sheet of `audit.xlsx`, at most
+4000 rows); `thermograph run viper --out DIR`
 writes it.
 """
 
