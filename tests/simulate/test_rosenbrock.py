@@ -148,3 +148,17 @@ def test_sparse_algebra_of_a_large_network_gives_the_dense_answer(monkeypatch):
     sparse = simulate(m, None, 600.0, start=T_AMB)
     np.testing.assert_allclose(sparse.T, dense.T, rtol=0, atol=1e-9)
     assert sparse.audit.closure_relative < 1e-12
+
+
+@pytest.mark.parametrize("method", ["LSODA", "BDF"])
+def test_scipys_steppers_see_a_heater_that_switches_on_after_a_standstill(method):
+    # A lump at ambient with the heater off for 10 s (zero derivatives at both ends of any step in them), then
+    # 500 W from 10 to 600 s, sampled at 1 Hz like a test bed, and off again. Analytic: T - T_amb =
+    # P/G (1 - exp(-(t - 9.5)/tau)) while on; at 600 s 50 K (1 - exp(-5.905)) = 49.864 K.
+    model = compile_graph(_lump())
+    t = np.arange(0.0, 1201.0)
+    P = np.where((t >= 10) & (t <= 600), 500.0, 0.0)
+    r = simulate(model, Schedule({"P": Series(t, P)}), 1200.0, start=T_AMB, method=method, rtol=1e-8, atol=1e-8)
+    T = r.temperature("mass")
+    want = 50.0 * (1 - np.exp(-(600.0 - 9.5) / 100.0))  # the 1 Hz ramp from 9 to 10 s: a step at 9.5 s
+    assert T[600] - T_AMB == pytest.approx(want, abs=0.05)

@@ -130,6 +130,10 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
     names, nominal = model.inputs, model.input_nominal
     track = schedule.track(names, nominal, 0.0, t_end)
     inputs, knots = track.at, track.interior()
+    if method != rosenbrock.METHOD and len(knots) > 1:
+        # scipy's steppers do not stop at the inputs' kinks: where the derivatives vanish at both ends of a step
+        # (an engine standing still at ambient) they would step over a whole measured cycle and never warm up
+        max_step = min(max_step, float(np.median(np.diff(knots))))
     stats = SolverStats(method=method, rtol=rtol, atol=atol)
     last_good = {"t": 0.0, "x": x0.copy(), "dx": np.zeros(model.n)}
     tick = {"wall": 0.0}
