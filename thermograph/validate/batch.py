@@ -155,10 +155,14 @@ class Batch:
         #: labels of variants that could not be integrated (their outputs are the base's: they explain nothing)
         self.failed: list[str] = []
         try:
-            first = self._integrate([Variant()] + extra[: BLOCK - 1])
+            # finite-difference Jacobians at a standstill take logs of zero speed terms: the finiteness checks,
+            # not RuntimeWarnings from generated code, report what matters (as in _integrate_robust)
+            with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+                first = self._integrate([Variant()] + extra[: BLOCK - 1])
             done = BLOCK - 1
         except SimulationError:  # one of the extra columns: the base alone, the extras with run()'s fallback
-            first = self._integrate([Variant()])
+            with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+                first = self._integrate([Variant()])
             done = 0
         self.defect = {o: ref[o] - first[o][0] for o in self.outputs}
         self.base = {o: np.asarray(ref[o], dtype=float) for o in self.outputs}
