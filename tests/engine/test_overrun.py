@@ -95,5 +95,10 @@ def test_fuel_cut_in_the_nedc_overrun_saves_fuel(model):
     assert 0.5 * over < cut["fuel_cut_s"] <= over + 1.0
     assert held["fuel_cut_s"] == 0.0 and held["energy"]["motoring"] == 0.0
     assert cut["fuel_g"] < held["fuel_g"]
+    # the fuel utilisation splits fuel + the wheels' work: the shares add up to 100 %, the brake part is delivered
+    fu = cut["fuel_utilisation"]
+    assert fu["in_kJ"] == pytest.approx(cut["energy"]["fuel"] + cut["energy"]["motoring"], rel=1e-12)
+    assert sum(fu["percent"].values()) == pytest.approx(100.0, rel=1e-12)
+    assert fu["kJ"]["brake"] == pytest.approx(cut["energy"]["brake"] + cut["energy"]["motoring"], rel=1e-9)
     # brake: the delivered work is the same; the overrun adds the negative (motoring) part
     assert cut["energy"]["brake"] + cut["energy"]["motoring"] == pytest.approx(held["energy"]["brake"], rel=1e-3)

@@ -51,7 +51,7 @@ def _figures(result, summary: dict, terms) -> dict[str, Markup]:
     e = summary["energy"]
     if summary.get("fuel_utilisation"):
         fu = summary["fuel_utilisation"]
-        figs["fuel"] = plots.bars(fu["kJ"], "energy over the cycle [kJ]", percent_of=fu["fuel_kJ"])
+        figs["fuel"] = plots.bars(fu["kJ"], "energy over the cycle [kJ]", percent_of=fu.get("in_kJ", fu["fuel_kJ"]))
     else:
         vals = {k: e[k] for k in ("brake", "friction", "pumping", "coolant", "exhaust", "ambient", "storage")
                 if e.get(k) is not None}

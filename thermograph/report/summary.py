@@ -177,16 +177,19 @@ def _fuel_cut_time(t, obs, inputs) -> float | None:
 def _fuel_utilisation(energy, delivered) -> dict | None:
     """Fuel energy split as in Figure 6.10: brake, friction, pumping and the rest (losses) [kJ, %].
 
-    The brake part is the work delivered (the positive part of the brake power); work put in by the wheels
-    while the engine is motored pays for some friction and pumping, so it adds to the losses' side:
+    The brake part is the work delivered (the positive part of the brake power). Work the wheels put in while
+    the engine is motored pays for some friction and pumping, so it is an input beside the fuel: the shares
+    are of ``fuel + motoring`` (``in_kJ``; the fuel alone without overrun, as in the thesis) and
     ``losses = fuel + motoring - brake - friction - pumping``."""
     fuel = energy["fuel"]
     if not fuel:
         return None
     parts = {"brake": delivered, "friction": energy["friction"], "pumping": energy["pumping"]}
     used = {k: v for k, v in parts.items() if v is not None}
-    used["losses"] = fuel + (energy.get("motoring") or 0.0) - sum(used.values())
-    return {"fuel_kJ": fuel, "kJ": used, "percent": {k: 100.0 * v / fuel for k, v in used.items()}}
+    total_in = fuel + (energy.get("motoring") or 0.0)
+    used["losses"] = total_in - sum(used.values())
+    return {"fuel_kJ": fuel, "in_kJ": total_in, "kJ": used,
+            "percent": {k: 100.0 * v / total_in for k, v in used.items()}}
 
 
 def _percent(part, whole):
