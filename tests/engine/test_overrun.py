@@ -102,3 +102,15 @@ def test_fuel_cut_in_the_nedc_overrun_saves_fuel(model):
     assert fu["kJ"]["brake"] == pytest.approx(cut["energy"]["brake"] + cut["energy"]["motoring"], rel=1e-9)
     # brake: the delivered work is the same; the overrun adds the negative (motoring) part
     assert cut["energy"]["brake"] + cut["energy"]["motoring"] == pytest.approx(held["energy"]["brake"], rel=1e-3)
+
+
+def test_a_cycle_with_the_engine_off_throughout_closes(model):
+    # nothing happens: the engine stands at ambient; closure and throughput are both round-off (1.9e-9 J), and
+    # the closure is measured against at least 1 J (simulate.audit.THROUGHPUT_FLOOR_J) instead of reading 100 %
+    off = DriveCycle("off", [0.0, 600.0], {"N": [0.0, 0.0], "torque": [0.0, 0.0]})
+    sched = Schedule.from_cycle(off)
+    sched.signals["T_amb"] = 298.15
+    r = simulate(model, sched, start=298.15)
+    assert r.audit.throughput < 1e-3
+    assert r.audit.closes and r.guard.ok
+    assert np.all(r.observables["fuel"] == 0.0)

@@ -162,3 +162,4 @@ def test_scipys_steppers_see_a_heater_that_switches_on_after_a_standstill(method
     T = r.temperature("mass")
     want = 50.0 * (1 - np.exp(-(600.0 - 9.5) / 100.0))  # the 1 Hz ramp from 9 to 10 s: a step at 9.5 s
     assert T[600] - T_AMB == pytest.approx(want, abs=0.05)
+

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+#: Smallest throughput a closure is measured against. [J]
+THROUGHPUT_FLOOR_J = 1.0
 #: Runs must close to better than this fraction of the throughput (DESIGN.md).
 CLOSURE_TOLERANCE = 1e-6
 
@@ -29,7 +31,9 @@ class EnergyAudit:
 
     @property
     def closure_relative(self) -> float:
-        return abs(self.closure) / self.throughput if self.throughput > 0 else 0.0
+        # against at least 1 J: a run in which nothing happens (an engine standing at ambient) has a throughput of
+        # round-off, and its closure, the same round-off, would read as 100 %
+        return abs(self.closure) / max(self.throughput, THROUGHPUT_FLOOR_J)
 
     @property
     def closes(self) -> bool:
