@@ -92,6 +92,7 @@ def get_cycle_point(spec: str) -> dict:
 
 def cmd_run(args) -> int:
     from thermograph.compile import compile_graph
+    from thermograph.engine.cycles import beyond_rated
     from thermograph.report.excel import write_audit
     from thermograph.report.files import write_json
     from thermograph.report.html import write_run_report
@@ -107,6 +108,9 @@ def cmd_run(args) -> int:
     model = compile_graph(graph)
     cycle, sched, T_start = _schedule(model, cycle_spec, start, op.get("ambient_degC", DEFAULT_AMBIENT_DEGC),
                                       cycle_cell=None if args.cycle else _CELLS.get("operating cycle"))
+    rated = beyond_rated(cycle, op.get("max_speed_rpm"), op.get("max_torque_Nm"))
+    for line in rated:
+        print(f"thermograph: warning: {line}", file=sys.stderr)
     if T_start != "hot" and not args.quiet:
         own = model.initial_overrides(sched.matrix(model.inputs, model.input_nominal, 0.0), model.switch_initial)
         if own:
@@ -144,6 +148,7 @@ def cmd_run(args) -> int:
             bar.close()
     summary = engine_summary(result, cycle=cycle, start=start)
     summary["guard"] = result.guard.as_dict()  # closure and physical bounds (thermograph.simulate.guard)
+    summary["notes"] = [f"{line[0].upper()}{line[1:]}." for line in rated] + summary.get("notes", [])
     from thermograph.report.files import staged_outputs
     with staged_outputs(out) as stage:  # all four files or (Ctrl-C, error) the previous run's four
         result.to_csv(stage("timeseries.csv"))

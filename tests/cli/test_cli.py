@@ -164,3 +164,14 @@ def test_a_soak_start_names_the_nodes_that_keep_their_own_start_temperature(tmp_
     assert "own start temperature (Nodes 'initial'), not the soak: sump 30.0 degC" in capsys.readouterr().err
     first = next(csv.DictReader((out / "timeseries.csv").open()))
     assert float(first["T:sump"]) == pytest.approx(30.0) and float(first["T:block"]) == pytest.approx(-7.0)
+
+
+def test_run_warns_beyond_the_engines_rated_range(tmp_path, capsys):
+    # VIPER's Operating sheet: 340 N m full load (177 kW version), 6500 rev/min; 900 N m is 56 bar BMEP
+    assert main(["run", "viper", "--cycle", "fixed:2000:900:30", "--out", str(tmp_path)]) == 0
+    err = capsys.readouterr().err
+    assert "warning: the cycle asks for torque up to 900 N m, beyond the engine's rated 340 N m" in err
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert any("beyond the engine's rated 340 N m" in n for n in s["notes"])
+    assert main(["run", "viper", "--cycle", "fixed:2000:30:30", "--out", str(tmp_path / "in")]) == 0
+    assert "rated" not in capsys.readouterr().err

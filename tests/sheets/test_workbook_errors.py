@@ -103,6 +103,8 @@ CASES = [
      r"Sources : sheet 'Sources ' is not read: did you mean 'Sources'\?"),
     ("misspelt Operating key", lambda s: s.update(Operating=[["key", "value"], ["ambiant_degC", 30]]),
      WorkbookError, r"^Operating!A2: unknown Operating key 'ambiant_degC'; did you mean 'ambient_degC'\?"),
+    ("rated speed not a number", lambda s: s.update(Operating=[["key", "value"], ["max_speed_rpm", "fast"]]),
+     WorkbookError, r"^Operating!B2: expected the highest engine speed in rev/min \(a number > 0\), found 'fast'"),
     ("negative friction", lambda s: s.update(
         Parameters=s["Parameters"] + [["V_d", 0.002]], Operating=[["key", "value"], ["displacement", "V_d"]],
         Friction=[["name", "group", "fmep [kPa]", "heat_to"], ["neg", "auxiliary", -20, "m1"]]),

@@ -19,7 +19,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from thermograph.engine.viper import S, T, add_combustion, add_cooling, add_oil, add_oil_supply, visc_factor
+from thermograph.engine.viper import (RATED_RANGE, S, T, add_combustion, add_cooling, add_oil, add_oil_supply,
+                                     visc_factor)
 from thermograph.graph import EngineGraph
 from thermograph.physics import friction as fr
 from thermograph.physics.registry import call
@@ -136,5 +137,6 @@ def cvh_engine(dims=None) -> EngineGraph:
     add_bulk_friction(g, L)
     add_combustion(g, L)
     g.source("oil_heater", S("P_oil_heater"), "sump", "oil", "supplementary sump heater")
-    g.metadata["operating"] = {"cycle": "anedc", "start": "cold", "ambient_degC": 25.0, "hot_start": "fixed:2000:30"}
+    g.metadata["operating"] = {"cycle": "anedc", "start": "cold", "ambient_degC": 25.0, "hot_start": "fixed:2000:30",
+                               **RATED_RANGE}  # the same engine with the older oil circuit
     return g

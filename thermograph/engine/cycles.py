@@ -1115,3 +1115,26 @@ def cycle_statistics(cycle: DriveCycle, idle_rpm: float | None = None, dt: float
 if __name__ == "__main__":  # regenerate the shipped files
     for written in write_shipped():
         print(written)
+
+
+def beyond_rated(cycle: DriveCycle, max_speed_rpm=None, max_torque_Nm=None) -> list[str]:
+    """Where a cycle leaves the engine's rated range (the workbook's Operating ``max_speed_rpm`` and
+    ``max_torque_Nm``): one sentence per limit crossed, with the peak and how long; empty inside it.
+
+    Beyond it the correlations (friction, pumping, fuel, cooling) are extrapolated: a run there is a
+    what-if, not a prediction, and a torque beyond full load is one the engine cannot give.
+    """
+    out = []
+    t = cycle.time
+    dt = np.diff(t, append=t[-1])
+    for col, limit, unit, what in (("N", max_speed_rpm, "rev/min", "max_speed_rpm"),
+                                   ("torque", max_torque_Nm, "N m", "max_torque_Nm")):
+        if limit is None or col not in cycle:
+            continue
+        x = np.asarray(cycle.columns[col], dtype=float)
+        over = x > float(limit)
+        if over.any():
+            out.append(f"the cycle asks for {col} up to {x.max():g} {unit}, beyond the engine's rated "
+                       f"{float(limit):g} {unit} (Operating {what}), for {max(float(dt[over].sum()), 0.0):g} s "
+                       f"from t = {t[over][0]:g} s: the correlations are extrapolated there")
+    return out

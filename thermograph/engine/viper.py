@@ -426,6 +426,12 @@ def add_combustion(g: EngineGraph, L) -> None:
     sig("T_exhaust", call("exhaust_temperature", H_ex, sp.Max(m_exh, S("m_gas_min")), Ta) - KELVIN, "degC")
 
 
+#: The engine's rated range, for the run's warnings (Operating sheet): 340 N m full-load torque of the 177 kW
+#: version (shared/reference/README); 6500 rev/min, an estimate of the 2.0 l EcoBoost's rev limit (not published
+#: in the reference). Beyond them the friction, pumping and cooling correlations are extrapolated.
+RATED_RANGE = {"max_speed_rpm": 6500.0, "max_torque_Nm": 340.0}
+
+
 def viper_engine(dims=None, cylinders: str = "single") -> EngineGraph:
     """The VIPER engine graph (Chapters 3-6), before it is written to ``engines/viper.xlsx``."""
     from thermograph.engine.dimensions import VIPER_DIMENSIONS
@@ -444,5 +450,5 @@ def viper_engine(dims=None, cylinders: str = "single") -> EngineGraph:
     add_combustion(g, L)
     g.source("oil_heater", S("P_oil_heater"), "sump", "oil", "supplementary sump heater (oil-heating study)")
     g.metadata["operating"] = {"cycle": "anedc", "start": "cold", "ambient_degC": 25.0,
-                               "hot_start": "fixed:2000:30"}
+                               "hot_start": "fixed:2000:30", **RATED_RANGE}
     return g

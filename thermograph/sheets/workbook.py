@@ -186,7 +186,8 @@ _NOT_SI = {"mm": ("m", 1e-3), "cm": ("m", 1e-2), "km": ("m", 1e3), "mm^2": ("m^2
            "kg/h": ("kg/s", 1 / 3600), "g/s": ("kg/s", 1e-3)}
 
 #: The keys of the Operating sheet (the command line's defaults and the engine's name and swept volume).
-OPERATING_KEYS = ("cycle", "start", "ambient_degC", "hot_start", "engine", "displacement")
+OPERATING_KEYS = ("cycle", "start", "ambient_degC", "hot_start", "engine", "displacement", "max_speed_rpm",
+                  "max_torque_Nm")
 
 
 class _Reader:
@@ -646,6 +647,10 @@ class _Reader:
         if "start" in op and str(op["start"]) not in ("cold", "hot") and not number(op["start"]):
             self.problems.add(where("start"), f"expected cold, hot or a start temperature in degC, "
                                               f"found {op['start']!r}")
+        for key, what in (("max_speed_rpm", "the highest engine speed in rev/min"),
+                          ("max_torque_Nm", "the full-load brake torque in N m")):
+            if key in op and not (number(op[key]) and float(op[key]) > 0):
+                self.problems.add(where(key), f"expected {what} (a number > 0), found {op[key]!r}")
         if "hot_start" in op:
             parts = str(op["hot_start"]).split(":")
             if len(parts) != 3 or parts[0] != "fixed" or not all(number(x) for x in parts[1:]):
