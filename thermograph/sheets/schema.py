@@ -49,8 +49,10 @@ Design decisions
   came from Oil (``graph.metadata["oil_parameters"]``) so they are written back there.
 - Operating: ``key | value``; stored in ``graph.metadata["operating"]``; the keys
   ``engine`` (graph name) and ``displacement`` (name of the swept-volume
-  parameter, sets ``graph.displacement``) are used by the reader, ``cycle`` and
-  ``start`` by the command line; other keys are kept verbatim.
+  parameter, sets ``graph.displacement``) are used by the reader; ``cycle``,
+  ``start``, ``ambient_degC`` and ``hot_start`` (``fixed:RPM:NM``) are the
+  command line's defaults; ``max_speed_rpm`` and ``max_torque_Nm`` (the rated
+  range) make ``run`` warn where a cycle leaves it. No other key is accepted.
 - Events: one sheet for switches (``type`` = switch: name, initial,
   description) and events (``type`` = event: name, condition, assign, direction).
 - Standard inputs (N, torque, T_amb) used by a formula are declared
@@ -185,7 +187,8 @@ SHEETS: tuple[Sheet, ...] = (
         C("description", "text", doc="what the constant is"),
     ), key="key", doc="the oil: Vogel constants used as parameters by vogel(T, oil_A, oil_B, oil_C)"),
     Sheet("Operating", (
-        C("key", "name", True, doc="engine, displacement, cycle, start, ..."),
+        C("key", "name", True, doc="engine, displacement, cycle, start, ambient_degC, hot_start, max_speed_rpm, "
+                                   "max_torque_Nm"),
         C("value", "text", True, doc="its value (displacement: name of the swept-volume parameter [m^3])"),
     ), key="key", doc="how the engine is run by default"),
     Sheet("Inputs", (
