@@ -167,3 +167,20 @@ def test_fits_on_a_dask_local_cluster_equal_the_serial_run():
     assert dist.order == serial.order and dist.order[0] == "sump_mass"
     for k, f in serial.fits.items():
         assert np.array_equal(dist.fits[k].theta, f.theta) and dist.fits[k].chi2 == f.chi2, k
+
+
+def test_a_record_that_starts_warm_against_a_cold_start_is_flagged_before_any_diagnosis():
+    # synthetic demo test bed (aNEDC from cold, noise ~0.5 K); the same record shifted 60 K up at every sample
+    # is a test that started warm: its first samples are 60 K from the cold model's, far beyond 5 K and three
+    # noise floors (compare.START_TOLERANCE_K); the unshifted record is not flagged
+    import dataclasses
+
+    from thermograph.compile import compile_graph
+    from thermograph.validate.compare import compare
+    meas = measurements(None, None, TEMPERATURES, ANEDC, seed=0)
+    model = compile_graph(engine())
+    assert compare(model, meas).start_mismatches() == []
+    warm = dataclasses.replace(meas, signals={k: v + 60.0 for k, v in meas.signals.items()})
+    flagged = compare(model, warm).start_mismatches()
+    assert len(flagged) == len(TEMPERATURES)
+    assert all("in the measurements but" in w and "give the start" in w for w in flagged)

@@ -44,6 +44,8 @@ def run_compare(graph, measurements, out, cycle=None, start=None, quiet=False, s
     doc = comparison_document(cmp)
     r = doc["run"]
     _say(quiet, f"the model ran on {r['inputs']} from a {r['start']} start, test cell at {r['ambient_degC']:g} degC")
+    for w in doc["warnings"]:
+        print(f"thermograph: warning: {w}", file=sys.stderr)
     write_json(out / "comparison.json", doc)
     write_html(out / "comparison.html", doc, cmp, f"thermograph compare: {graph.name}")
     cmp.result.to_csv(out / "timeseries.csv")
@@ -101,6 +103,9 @@ def run_diagnose(graph, source: str, measurements, out, apply=None, cycle=None, 
                after_cmp=after_cmp)
     if not quiet:
         print(_table(doc["errors_before"]))
+    for w in doc["warnings"]:  # before the verdict: a start that does not match the test is no missing effect
+        print(f"thermograph: warning: {w}; the candidates below fit that misfit too", file=sys.stderr)
+    if not quiet:
         print(f"verdict: {d.verdict}")
         for c in doc["candidates"][:5]:
             pars = ", ".join(f"{p['name']} = {p['value']:.4g}" for p in c["parameters"])

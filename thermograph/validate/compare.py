@@ -26,6 +26,9 @@ DEFAULT_AMBIENT = 298.15
 MAX_GRID = 2500
 #: Solver and tolerances of the comparison runs (LSODA at 1e-6: within 0.01 K of a 1e-10 run on a warm-up).
 METHOD, RTOL, ATOL = "LSODA", 1e-6, 1e-6
+#: A first measured temperature further than this from the model's (and three noise floors) is a start that
+#: does not match the test. [K]
+START_TOLERANCE_K = 5.0
 
 
 @dataclass
@@ -211,6 +214,27 @@ class Comparison:
                 value[s] = np.where(c > 0, tot / np.maximum(c, 1), np.nan)
             count[s] = c
         return Data(grid, list(self.signals), value, count, dict(self.noise))
+
+    def start_mismatches(self, tolerance_K: float = START_TOLERANCE_K) -> list[str]:
+        """Temperatures whose first measured sample (in the first minute) is far from the model's there.
+
+        A record that begins with the engine already warm, compared with a cold start, is misfit from the
+        first sample; no missing effect explains that, so it is said before any diagnosis. Far: more than
+        ``tolerance_K`` [K] and three noise floors."""
+        out = []
+        for sig in self.signals:
+            if not sig.startswith("T:"):
+                continue
+            t, r = self.residual_at_samples(sig)
+            if not t.size or t[0] > 60.0:
+                continue
+            if abs(r[0]) > max(tolerance_K, 3.0 * self.noise.get(sig, 0.0)):
+                y = self.measurements.signals[sig]
+                first = float(y[np.isfinite(y)][0])
+                out.append(f"{sig} starts at {first - KELVIN:.1f} degC in the measurements but "
+                           f"{first - r[0] - KELVIN:.1f} degC in the model (t = {t[0]:g} s): the test did not start "
+                           f"as the model did; give the start (--start, or a '# start:' line) or log from the start")
+        return out
 
     def residual_at_samples(self, s: str) -> tuple[np.ndarray, np.ndarray]:
         """Sample times [s] and ``measured - model`` where ``s`` was measured."""

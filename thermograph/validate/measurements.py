@@ -384,8 +384,12 @@ def read_measurements(path, known=None) -> Measurements:
                         header[tcol])
     if len(t) > 1 and t[0] > max(10.0, 2.0 * float(np.median(np.diff(t)))):
         # the model starts at 0 s; a late first sample would be compared with the wrong part of the run
-        raise MeasurementError(f"the first sample is at {t[0]:g} s: runs start at 0 s, so the times must too "
-                               f"(subtract {t[0]:g} s from the time column)", f"{where} line {data_rows[0][0]}")
+        raise MeasurementError(f"the first sample is at {t[0]:g} s: the model runs from the start of the test at "
+                               f"0 s, so the times must too. If the file is the start of a test, subtract {t[0]:g} s "
+                               f"from the time column; a record that begins part-way through a test or a cycle "
+                               f"cannot be compared (the state of the engine at its first sample is not known: "
+                               f"log from the start, with speed and torque, or give --start for a soaked engine)",
+                               f"{where} line {data_rows[0][0]}")
     for r in range(1, len(t)):
         if t[r] <= t[r - 1]:
             kind = "repeats" if t[r] == t[r - 1] else "is less than"

@@ -64,6 +64,7 @@ def comparison_document(cmp: Comparison) -> dict:
             "run": {"inputs": cmp.setup.cycle, "start": cmp.setup.start if isinstance(cmp.setup.start, str)
                     else f"{cmp.setup.start - KELVIN:g} degC", "ambient_degC": cmp.setup.ambient - KELVIN,
                     "phases": [list(p) for p in cmp.setup.phases]},
+            "warnings": cmp.start_mismatches(),
             "errors": metrics_document(cmp)}
 
 
