@@ -184,3 +184,13 @@ def test_a_record_that_starts_warm_against_a_cold_start_is_flagged_before_any_di
     flagged = compare(model, warm).start_mismatches()
     assert len(flagged) == len(TEMPERATURES)
     assert all("in the measurements but" in w and "give the start" in w for w in flagged)
+
+
+def test_a_top_candidate_at_its_bound_is_said_to_explain_part_of_the_misfit_at_most():
+    # the crankcase mist 12x as strong as built, where the effect's factor stops at 5 (effects.py): the mist is
+    # still the best candidate, but the verdict must not present 5 as the answer
+    meas = measurements("mist_htc", {"k_mist": 12.0}, TEMPERATURES, ANEDC, seed=0)
+    d = diagnose(engine(), meas)
+    assert d.significant and d.order[0] == "mist_htc"
+    assert d.fits["mist_htc"].at_bound == ["k_mist"]
+    assert "k_mist is at the bound of the effect's range" in d.verdict

@@ -108,7 +108,8 @@ def run_diagnose(graph, source: str, measurements, out, apply=None, cycle=None, 
     if not quiet:
         print(f"verdict: {d.verdict}")
         for c in doc["candidates"][:5]:
-            pars = ", ".join(f"{p['name']} = {p['value']:.4g}" for p in c["parameters"])
+            pars = ", ".join(f"{p['name']} = {p['value']:.4g}" + (" [at its bound]" if p["at_bound"] else "")
+                             for p in c["parameters"])
             print(f"  {c['rank']}. {'PASS' if c['passes'] else '    '} {c['effect']} ({pars}); "
                   f"gain {c['criteria']['ic_gain']:.1f}")
         if applied is not None:

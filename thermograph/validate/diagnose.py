@@ -420,6 +420,14 @@ def words(d: Diagnosis) -> tuple[str, list[str]]:
         falls = [f"{s} {cmp.overall[s]['rmse']:.3g} -> {after[s]['rmse']:.3g}" for s in cmp.signals if s in after]
         verdict = (f"Most likely missing: {top.candidate.title} ({_fmt_values(top)}); "
                    f"RMSE {', '.join(falls)}.")
+        if top.at_bound:  # the data ask for more of the effect than its range allows
+            verdict += (f" {', '.join(top.at_bound)} {'is' if len(top.at_bound) == 1 else 'are'} at the bound of "
+                        f"the effect's range: it explains part of the misfit at most, which may have another cause.")
+        worse = [f"{s} {cmp.overall[s]['rmse']:.3g} -> {after[s]['rmse']:.3g}" for s in cmp.signals
+                 if s in after and after[s]["rmse"] > 1.1 * cmp.overall[s]["rmse"]
+                 and after[s]["rmse"] > 1.5 * cmp.noise.get(s, 0.0)]
+        if worse:
+            verdict += f" It makes {', '.join(worse)} worse."
         if d.ambiguous:
             other = d.fits[d.ambiguous[0][0]].candidate.title
             verdict += f" Ambiguous with {other}"
