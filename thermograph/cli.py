@@ -15,6 +15,8 @@ from pathlib import Path
 from thermograph.errors import ThermographError
 
 KELVIN = 273.15
+#: Longest run [s]: outputs are 1 s samples of every signal (8 h took 583 MB; 1e7 s was killed at 24 GB).
+MAX_RUN_SAMPLES = 5.0e5
 DEFAULT_AMBIENT_DEGC = 25.0
 #: Defining cells of the items of the workbook loaded last ("node s1" -> "Nodes!A7"), so that an error found
 #: later (compiling, e.g. an algebraic loop at "node s1") still names the cell.
@@ -108,6 +110,11 @@ def cmd_run(args) -> int:
     model = compile_graph(graph)
     cycle, sched, T_start = _schedule(model, cycle_spec, start, op.get("ambient_degC", DEFAULT_AMBIENT_DEGC),
                                       cycle_cell=None if args.cycle else _CELLS.get("operating cycle"))
+    if cycle.duration > MAX_RUN_SAMPLES:  # 1 s outputs of every signal: refused before it fills the memory
+        gb = cycle.duration * (len(model.observable_names) + model.n) * 8 * 3 / 1e9
+        raise ThermographError(f"a run of {cycle.duration:g} s writes a 1 s sample of every signal (about {gb:.0f} GB "
+                               f"in memory); runs are limited to {MAX_RUN_SAMPLES:g} s ({MAX_RUN_SAMPLES / 3600:.0f} h)",
+                               location=cycle.name)
     rated = beyond_rated(cycle, op.get("max_speed_rpm"), op.get("max_torque_Nm"))
     for line in rated:
         print(f"thermograph: warning: {line}", file=sys.stderr)
@@ -223,6 +230,8 @@ def cmd_compare(args) -> int:
 
 def cmd_diagnose(args) -> int:
     from thermograph.validate.commands import run_diagnose
+    if args.force and args.apply is None:
+        raise ThermographError("--force overwrites the patched workbook of --apply; without --apply there is none")
     # --force overwrites an existing patched workbook (never the input: run_diagnose refuses that)
     return run_diagnose(load_graph(args.workbook), args.workbook, args.measurements, args.out, args.apply,
                         args.cycle, args.start, args.quiet, force=args.force,

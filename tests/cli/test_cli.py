@@ -68,6 +68,10 @@ def test_equations_text_and_latex(capsys):
     (["run", "missing.xlsx"], r"missing.xlsx: no such workbook"),
     (["run", "engine.txt"], r"expected an engine workbook"),
     (["new", "engine.xls"], r"engine.xls: an engine workbook is an .xlsx file"),
+    # a 1e7 s run at 1 s outputs would need tens of GB: refused before it runs (8 h took 583 MB)
+    (["run", "demo", "--cycle", "fixed:2000:30:1e7"], r"runs are limited to 500000 s"),
+    (["diagnose", "demo", "--measurements", "m.csv", "--force"], r"--force overwrites the patched workbook of "
+                                                                 r"--apply; without --apply there is none"),
 ])
 def test_user_errors_exit_2_with_one_message(argv, message, capsys, tmp_path):
     assert main(argv + (["--out", str(tmp_path)] if argv[0] == "run" else [])) == 2
