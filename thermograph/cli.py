@@ -16,7 +16,7 @@ from thermograph.errors import ThermographError
 
 KELVIN = 273.15
 #: Longest run [s]: outputs are 1 s samples of every signal (8 h took 583 MB; 1e7 s was killed at 24 GB).
-MAX_RUN_SAMPLES = 5.0e5
+MAX_RUN_S = 5.0e5
 DEFAULT_AMBIENT_DEGC = 25.0
 #: Defining cells of the items of the workbook loaded last ("node s1" -> "Nodes!A7"), so that an error found
 #: later (compiling, e.g. an algebraic loop at "node s1") still names the cell.
@@ -81,6 +81,33 @@ def _with_cycle_boundaries(graph, cycle_spec: str, cycle_cell: str | None):
                                location=where) from None
 
 
+def _before_the_run(args, model, cycle, sched, op, T_start, imposed) -> list[str]:
+    """Refuse a run too long for the memory; say what the run will not do as the user may think: the cycle
+    beyond the rated range (a warning, --quiet or not; returned for the summary's notes), nodes a soak does not
+    reach, a coolant held to the cycle's trace."""
+    if cycle.duration > MAX_RUN_S:  # 1 s outputs of every signal: refused before it fills the memory
+        gb = cycle.duration * (len(model.observable_names) + model.n) * 8 * 3 / 1e9
+        raise ThermographError(f"a run of {cycle.duration:g} s writes a 1 s sample of every signal (about {gb:.0f} GB "
+                               f"in memory); runs are limited to {MAX_RUN_S:g} s ({MAX_RUN_S / 3600:.0f} h)",
+                               location=cycle.name)
+    from thermograph.engine.cycles import beyond_rated
+    rated = beyond_rated(cycle, op.get("max_speed_rpm"), op.get("max_torque_Nm"))
+    for line in rated:
+        print(f"thermograph: warning: {line}", file=sys.stderr)
+    if args.quiet:
+        return rated
+    if T_start != "hot":
+        own = model.initial_overrides(sched.matrix(model.inputs, model.input_nominal, 0.0), model.switch_initial)
+        if own:
+            print("thermograph: nodes with their own start temperature (Nodes 'initial'), not the soak: "
+                  + ", ".join(f"{k} {v - KELVIN:.1f} degC" for k, v in own.items()), file=sys.stderr)
+    if imposed:
+        print(f"thermograph: the cycle imposes the coolant temperature ({imposed}): the coolant follows it"
+              + ("; starting fully warm at the cycle's first point (--start to change)" if not args.start else ""),
+              file=sys.stderr)
+    return rated
+
+
 def get_cycle_point(spec: str) -> dict:
     """Inputs of a conditioning point ``fixed:RPM:NM`` (the fully warm state of a hot start)."""
     parts = str(spec).split(":")
@@ -94,7 +121,6 @@ def get_cycle_point(spec: str) -> dict:
 
 def cmd_run(args) -> int:
     from thermograph.compile import compile_graph
-    from thermograph.engine.cycles import beyond_rated
     from thermograph.report.excel import write_audit
     from thermograph.report.files import write_json
     from thermograph.report.html import write_run_report
@@ -110,23 +136,7 @@ def cmd_run(args) -> int:
     model = compile_graph(graph)
     cycle, sched, T_start = _schedule(model, cycle_spec, start, op.get("ambient_degC", DEFAULT_AMBIENT_DEGC),
                                       cycle_cell=None if args.cycle else _CELLS.get("operating cycle"))
-    if cycle.duration > MAX_RUN_SAMPLES:  # 1 s outputs of every signal: refused before it fills the memory
-        gb = cycle.duration * (len(model.observable_names) + model.n) * 8 * 3 / 1e9
-        raise ThermographError(f"a run of {cycle.duration:g} s writes a 1 s sample of every signal (about {gb:.0f} GB "
-                               f"in memory); runs are limited to {MAX_RUN_SAMPLES:g} s ({MAX_RUN_SAMPLES / 3600:.0f} h)",
-                               location=cycle.name)
-    rated = beyond_rated(cycle, op.get("max_speed_rpm"), op.get("max_torque_Nm"))
-    for line in rated:
-        print(f"thermograph: warning: {line}", file=sys.stderr)
-    if T_start != "hot" and not args.quiet:
-        own = model.initial_overrides(sched.matrix(model.inputs, model.input_nominal, 0.0), model.switch_initial)
-        if own:
-            print("thermograph: nodes with their own start temperature (Nodes 'initial'), not the soak: "
-                  + ", ".join(f"{k} {v - KELVIN:.1f} degC" for k, v in own.items()), file=sys.stderr)
-    if imposed and not args.quiet:
-        print(f"thermograph: the cycle imposes the coolant temperature ({imposed}): the coolant follows it"
-              + ("; starting fully warm at the cycle's first point (--start to change)" if not args.start else ""),
-              file=sys.stderr)
+    rated = _before_the_run(args, model, cycle, sched, op, T_start, imposed)
     if not args.quiet:
         print(f"thermograph: {graph.name}: {model.n} states, {len(model.algebraic_nodes)} algebraic nodes "
               f"({'cached' if model.info.cached else 'compiled'} in {model.info.seconds:.2f} s); "
