@@ -170,3 +170,12 @@ def test_a_cycle_beside_measured_inputs_is_refused(tmp_path):
                                                r"'anedc' would be ignored"):
         setup_for(m, demo_engine(), cycle="anedc")
     assert setup_for(m, demo_engine()).cycle == "measured inputs"
+
+
+def test_compare_warns_where_measured_torque_leaves_the_rated_range(tmp_path, capsys):
+    # VIPER's Operating sheet rates 340 N m (177 kW version); a test bed that logs 420 N m for 58 s is beyond it
+    from thermograph.cli import main
+    rows = ["time_s,N,torque,T:sump"] + [f"{t},2000,{420 if t > 60 else 30},{25 + 0.05 * t}" for t in range(120)]
+    (tmp_path / "m.csv").write_text("\n".join(rows) + "\n")
+    assert main(["compare", "viper", "--measurements", str(tmp_path / "m.csv"), "--out", str(tmp_path / "c")]) == 0
+    assert "the measured test has torque up to 420 N m, beyond the engine's rated 340 N m" in capsys.readouterr().err

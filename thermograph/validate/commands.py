@@ -44,6 +44,7 @@ def run_compare(graph, measurements, out, cycle=None, start=None, quiet=False, s
     doc = comparison_document(cmp)
     r = doc["run"]
     _say(quiet, f"the model ran on {r['inputs']} from a {r['start']} start, test cell at {r['ambient_degC']:g} degC")
+    doc["warnings"] = _measured_beyond_rated(graph, meas) + doc["warnings"]
     for w in doc["warnings"]:
         print(f"thermograph: warning: {w}", file=sys.stderr)
     write_json(out / "comparison.json", doc)
@@ -53,6 +54,17 @@ def run_compare(graph, measurements, out, cycle=None, start=None, quiet=False, s
         print(_table(doc["errors"]))
     _say(quiet, f"outputs in {out}/ (comparison.json, comparison.html, timeseries.csv)")
     return 0
+
+
+def _measured_beyond_rated(graph, meas) -> list[str]:
+    """Where measured speed and torque leave the workbook's rated range (Operating max_speed_rpm, max_torque_Nm)."""
+    from thermograph.engine.cycles import DriveCycle, beyond_rated
+    op = graph.metadata.get("operating", {})
+    cols = {k: meas.inputs[k] for k in ("N", "torque") if k in meas.inputs}
+    if not cols or meas.time.size < 2:
+        return []
+    lines = beyond_rated(DriveCycle("measured", meas.time, cols), op.get("max_speed_rpm"), op.get("max_torque_Nm"))
+    return [line.replace("the cycle asks for", "the measured test has") for line in lines]
 
 
 def _patched_path(source: str, out: Path, n: int, force: bool = False) -> Path:
@@ -98,6 +110,7 @@ def run_diagnose(graph, source: str, measurements, out, apply=None, cycle=None, 
         applied = apply_candidate(d, apply, path)
         after_cmp = applied.comparison
     doc = diagnosis_document(d, applied)
+    doc["warnings"] = _measured_beyond_rated(graph, meas) + doc["warnings"]
     write_json(out / "diagnosis.json", doc)
     write_html(out / "diagnosis.html", doc, d.comparison, f"thermograph diagnose: {graph.name}", diagnosis=d,
                after_cmp=after_cmp)
