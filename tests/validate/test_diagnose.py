@@ -194,3 +194,15 @@ def test_a_top_candidate_at_its_bound_is_said_to_explain_part_of_the_misfit_at_m
     assert d.significant and d.order[0] == "mist_htc"
     assert d.fits["mist_htc"].at_bound == ["k_mist"]
     assert "k_mist is at the bound of the effect's range" in d.verdict
+
+
+def test_an_applied_rerun_far_from_the_fits_prediction_is_named():
+    # audit case: a warm record diagnosed against a cold start; the fit predicted T:sump 15.9 K after candidate 1,
+    # the re-run of the patched engine gave 24.3 K (noise 0.94): named; 1.05 against 1.0 (noise 1.0) is not
+    from types import SimpleNamespace
+
+    from thermograph.validate.report import prediction_misses
+    doc = {"applied": {"errors": [{"signal": "T:sump", "rmse_after": 24.3, "noise_floor": 0.94},
+                                  {"signal": "T:x", "rmse_after": 1.0, "noise_floor": 1.0}]}}
+    d = SimpleNamespace(order=["c"], after={"c": {"T:sump": {"rmse": 15.9}, "T:x": {"rmse": 1.05}}})
+    assert prediction_misses(doc, d, 1) == ["T:sump 24.3 (predicted 15.9)"]

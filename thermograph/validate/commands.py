@@ -9,7 +9,8 @@ from thermograph.compile import compile_graph
 from thermograph.errors import ThermographError
 from thermograph.validate.compare import compare
 from thermograph.validate.measurements import known_signals, read_measurements
-from thermograph.validate.report import comparison_document, diagnosis_document, write_html, write_json
+from thermograph.validate.report import (comparison_document, diagnosis_document, prediction_misses, write_html,
+                                        write_json)
 
 
 def _say(quiet: bool, text: str) -> None:
@@ -111,6 +112,8 @@ def run_diagnose(graph, source: str, measurements, out, apply=None, cycle=None, 
         after_cmp = applied.comparison
     doc = diagnosis_document(d, applied)
     doc["warnings"] = _measured_beyond_rated(graph, meas) + doc["warnings"]
+    if applied is not None:
+        doc["applied"]["prediction_misses"] = prediction_misses(doc, d, apply)
     write_json(out / "diagnosis.json", doc)
     write_html(out / "diagnosis.html", doc, d.comparison, f"thermograph diagnose: {graph.name}", diagnosis=d,
                after_cmp=after_cmp)
@@ -130,6 +133,10 @@ def run_diagnose(graph, source: str, measurements, out, apply=None, cycle=None, 
             for r in doc["applied"]["errors"]:
                 print(f"  {r['signal']:24s} RMSE {r['rmse_before']:.3g} -> {r['rmse_after']:.3g} "
                       f"(noise floor {r['noise_floor']:.3g})")
+            misses = doc["applied"]["prediction_misses"]
+            if misses:
+                print(f"  the re-run of the patched engine differs from the fit's prediction: {', '.join(misses)}; "
+                      f"the verdict's RMSEs are predictions, these are the engine's", file=sys.stderr)
             if applied.workbook is None:
                 print("  (workbook writing is not available in this version: the rows are in diagnosis.json)")
     _say(quiet, f"outputs in {out}/ (diagnosis.json, diagnosis.html"

@@ -419,7 +419,7 @@ def words(d: Diagnosis) -> tuple[str, list[str]]:
         after = d.after.get(d.order[0], {})
         falls = [f"{s} {cmp.overall[s]['rmse']:.3g} -> {after[s]['rmse']:.3g}" for s in cmp.signals if s in after]
         verdict = (f"Most likely missing: {top.candidate.title} ({_fmt_values(top)}); "
-                   f"RMSE {', '.join(falls)}.")
+                   f"predicted RMSE {', '.join(falls)}.")
         if top.at_bound:  # the data ask for more of the effect than its range allows
             verdict += (f" {', '.join(top.at_bound)} {'is' if len(top.at_bound) == 1 else 'are'} at the bound of "
                         f"the effect's range: it explains part of the misfit at most, which may have another cause.")

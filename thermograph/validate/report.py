@@ -121,6 +121,22 @@ def applied_document(a) -> dict:
             "rows": a.rows, "errors": rows, "errors_after": a.after}
 
 
+def prediction_misses(doc, d, n: int) -> list[str]:
+    """Signals whose RMSE after applying candidate ``n`` (a full re-run of the patched engine) is far from what the
+    fit predicted (the batch integration, linear about the base far from it): the re-run is the one to trust.
+    Far: more than 20 % and half a noise floor apart."""
+    key = d.order[n - 1]
+    predicted = d.after.get(key, {})
+    out = []
+    for r in doc["applied"]["errors"]:
+        p = predicted.get(r["signal"], {}).get("rmse")
+        if p is None or r["rmse_after"] is None:
+            continue
+        if abs(p - r["rmse_after"]) > max(0.2 * r["rmse_after"], 0.5 * (r["noise_floor"] or 0.0)):
+            out.append(f"{r['signal']} {r['rmse_after']:.3g} (predicted {p:.3g})")
+    return out
+
+
 # ------------------------------------------------------------------------------------------------ workbook
 def write_patched_workbook(graph, path) -> Path | None:
     """Write the patched engine as a workbook (``sheets.workbook.write_workbook``); None when that is not available."""
