@@ -100,3 +100,10 @@ def test_each_run_keeps_its_colour_on_every_panel_and_frames_must_be_a_mapping(c
     table = comparison([cli_summary, cli_summary], ["a", "b"])
     assert _row(table, "/energy/closure_relative")["delta_percent"] == [None, None]
     assert _row(table, "/duration_s")["quantity"] == "duration"
+    # a hot start reaches 90 degC at 0 s: no "-100 %" against the cold start's time
+    hot = copy.deepcopy(cli_summary)
+    node = next(n for n, d in cli_summary["warm_up"]["nodes"].items() if d["reached_s"]["90"])
+    hot["warm_up"]["nodes"][node]["reached_s"]["90"] = 0.0
+    t90 = _row(comparison([cli_summary, hot], ["cold", "hot"]), f"/warm_up/nodes/{node}/reached_s/90")
+    assert t90["delta"][1] == -cli_summary["warm_up"]["nodes"][node]["reached_s"]["90"]
+    assert t90["delta_percent"] == [None, None]

@@ -109,8 +109,10 @@ def comparison(summaries: Sequence[Mapping], labels: Sequence[str] | None = None
                 continue
             ref = vals[reference]
             delta = [None if v is None or ref is None else v - ref for v in vals]
-            # a relative closure is round-off: its ratio between runs means nothing
-            pct = [None if d is None or not ref or unit == "relative" else 100.0 * d / abs(ref) for d in delta]
+            # a relative closure is round-off and a time to 90 degC of 0 (a hot start) is no -100 %: ratios of
+            # either between runs mean nothing
+            ratio = unit != "relative" and section != "time to 90 degC"
+            pct = [None if d is None or not ref or not ratio else 100.0 * d / abs(ref) for d in delta]
             rows.append({"section": section, "quantity": _label(section, p), "unit": unit, "key": key,
                          "values": vals, "texts": [fmt(v, unit) for v in vals], "delta": delta,
                          "delta_percent": pct})
