@@ -206,3 +206,20 @@ def test_an_applied_rerun_far_from_the_fits_prediction_is_named():
                                   {"signal": "T:x", "rmse_after": 1.0, "noise_floor": 1.0}]}}
     d = SimpleNamespace(order=["c"], after={"c": {"T:sump": {"rmse": 15.9}, "T:x": {"rmse": 1.05}}})
     assert prediction_misses(doc, d, 1) == ["T:sump 24.3 (predicted 15.9)"]
+
+
+def test_measured_fmep_is_not_compared_while_the_engine_stands():
+    # stop-start: a test bed logs FMEP 0 with the engine stopped, the model's FMEP column keeps its floor-speed
+    # value (its friction power, FMEP x N, is 0); those samples are dropped from FMEP comparisons only
+    import dataclasses
+
+    from thermograph.simulate import Schedule, Series
+    from thermograph.validate.compare import Setup, without_friction_at_standstill
+    t = np.arange(0.0, 10.0)
+    N = np.where((t >= 3) & (t <= 5), 0.0, 1500.0)
+    meas = dataclasses.replace(measurements(None, None, FRICTION, ANEDC, seed=0), time=t,
+                               signals={"FMEP:total": np.full(10, 50.0), "T:sump": np.full(10, 300.0)})
+    setup = Setup(Schedule({"N": Series(t, N)}, 9.0), "cold", None, 9.0, t, [], "x", 298.15)
+    out = without_friction_at_standstill(meas, setup)
+    assert np.isnan(out.signals["FMEP:total"][3:6]).all() and np.isfinite(out.signals["FMEP:total"][:3]).all()
+    assert np.isfinite(out.signals["T:sump"]).all()

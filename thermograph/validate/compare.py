@@ -11,7 +11,7 @@ uniform analysis grid the diagnosis fits on (bin means, with counts and weights)
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -313,9 +313,27 @@ def compare(model, meas: Measurements, cycle=None, start=None, setup: Setup | No
                          + (f"; did you mean {', '.join(close)}?" if close else ""))
         raise MeasurementError("; ".join(lines), meas.source or None)
     setup = setup or setup_for(meas, graph, cycle, start)
+    meas = without_friction_at_standstill(meas, setup)
     result = simulate(model, setup.schedule, setup.t_end, start=setup.start, t_eval=setup.grid, rtol=RTOL,
                       atol=ATOL, method=METHOD, hot_inputs=setup.hot_inputs)
     return evaluate(meas, setup, result, signals, floors, graph)
+
+
+def without_friction_at_standstill(meas: Measurements, setup: Setup) -> Measurements:
+    """The measurements with their FMEP samples dropped where the engine stands (N = 0).
+
+    A mean effective pressure is a work per cycle: with the engine stopped there is none to measure (a test
+    bed logs 0 or a held value), while the model's FMEP columns keep the value at their floor speed (friction
+    power, FMEP x N, is 0). Compared, the stops would read as friction the model has and the engine has not."""
+    fmep = [k for k in meas.signals if k.startswith("FMEP:")]
+    if not fmep:
+        return meas
+    N = setup.schedule.matrix(["N"], np.array([1.0]), meas.time)[0]
+    stopped = np.asarray(N, dtype=float) <= 0.0
+    if not stopped.any():
+        return meas
+    signals = {k: (np.where(stopped, np.nan, v) if k in fmep else v) for k, v in meas.signals.items()}
+    return replace(meas, signals=signals)
 
 
 def metrics_document(cmp: Comparison) -> dict:
