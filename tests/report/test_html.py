@@ -128,3 +128,13 @@ def test_sections_without_their_quantities_say_so(hostile_page):
     assert "no node group named <code>oil</code>" in hostile_page
     assert "This engine has no film nodes" in hostile_page
     assert "no fuel model" in hostile_page
+
+
+def test_a_long_run_also_shows_its_warm_up_on_its_own_time_axis(tmp_path):
+    # 2 h at a fixed point: the key-temperature plot spans 7200 s, the warm-up its first few per cent; the page
+    # adds the first 30 minutes (html.WARM_UP_ZOOM_S); a 600 s run does not need it
+    from thermograph.cli import main
+    for seconds, want in ((7200, 1), (600, 0)):
+        out = tmp_path / str(seconds)
+        assert main(["run", "demo", "--cycle", f"fixed:1500:40:{seconds}", "--out", str(out), "--quiet"]) == 0
+        assert (out / "report.html").read_text().count("where a long run's warm-up happens") == want

@@ -40,6 +40,10 @@ def environment() -> jinja2.Environment:
     return env
 
 
+#: A run longer than twice this also gets its key temperatures over the first this many seconds. [s]
+WARM_UP_ZOOM_S = 1800.0
+
+
 def _figures(result, summary: dict, terms) -> dict[str, Markup]:
     from thermograph.report import plots
     from thermograph.report.graph_drawing import draw_graph
@@ -74,6 +78,11 @@ def _figures(result, summary: dict, terms) -> dict[str, Markup]:
     if key:
         figs["key_temperatures"] = plots.time_lines(t, {n: obs[f"T:{n}"] - KELVIN for n in key},
                                                     "temperature [degC]", phases=phases)
+        if len(t) and t[-1] > WARM_UP_ZOOM_S * 2:  # a long run squeezes the warm-up into the first few per cent
+            first = t <= WARM_UP_ZOOM_S
+            figs["key_temperatures_start"] = plots.time_lines(
+                t[first], {n: obs[f"T:{n}"][first] - KELVIN for n in key}, "temperature [degC]",
+                title=f"the first {WARM_UP_ZOOM_S / 60:.0f} minutes")
     groups: dict[str, list[str]] = {}
     for n in g.nodes.values():
         groups.setdefault(group_of(n), []).append(n.name)
