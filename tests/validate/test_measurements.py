@@ -48,7 +48,8 @@ def test_time_units_convert_and_a_late_start_is_refused(tmp_path):
         read_measurements(p, KNOWN)
     # a log that starts at 100 s would be compared with the wrong part of the run (the model starts at 0 s)
     p = write(tmp_path, "time_s,T:coolant\n100,20\n101,21\n102,22\n")
-    with pytest.raises(MeasurementError, match=r"m\.csv line 2: the first sample is at 100 s: the model runs from the start of the test at 0 s.*part-way through"):
+    with pytest.raises(MeasurementError, match=r"m\.csv line 2: the first sample is at 100 s: the model runs from "
+                                               r"the start of the test at 0 s.*part-way through"):
         read_measurements(p, KNOWN)
     p = write(tmp_path, "time_s,T:coolant\n1,20\n2,21\n3,22\n")  # a 1 Hz log from its first second: fine
     assert read_measurements(p, KNOWN).time[0] == 1.0

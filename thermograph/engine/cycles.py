@@ -1117,7 +1117,8 @@ if __name__ == "__main__":  # regenerate the shipped files
         print(written)
 
 
-def beyond_rated(cycle: DriveCycle, max_speed_rpm=None, max_torque_Nm=None) -> list[str]:
+def beyond_rated(cycle: DriveCycle, max_speed_rpm=None, max_torque_Nm=None,
+                 subject: str = "the cycle asks for") -> list[str]:
     """Where a cycle leaves the engine's rated range (the workbook's Operating ``max_speed_rpm`` and
     ``max_torque_Nm``): one sentence per limit crossed, with the peak and how long; empty inside it.
 
@@ -1134,7 +1135,7 @@ def beyond_rated(cycle: DriveCycle, max_speed_rpm=None, max_torque_Nm=None) -> l
         x = np.asarray(cycle.columns[col], dtype=float)
         over = x > float(limit)
         if over.any():
-            out.append(f"the cycle asks for {col} up to {x.max():g} {unit}, beyond the engine's rated "
+            out.append(f"{subject} {col} up to {x.max():g} {unit}, beyond the engine's rated "
                        f"{float(limit):g} {unit} (Operating {what}), for {max(float(dt[over].sum()), 0.0):g} s "
                        f"from t = {t[over][0]:g} s: the correlations are extrapolated there")
     return out

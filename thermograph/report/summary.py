@@ -30,11 +30,11 @@ reaches 20, 40, 60, 80 and 90 degC: :func:`warm_up`), ``phases``, ``solver``,
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
 from thermograph.graph.elements import FRICTION_GROUPS
+from thermograph.physics.exhaust import brake_power
 from thermograph.simulate.balances import friction_work, group_of, node_terms
 from thermograph.simulate.crossing import first_crossing
 from thermograph.report.energy_groups import group_audit
@@ -133,7 +133,7 @@ def _brake_work(t, obs, inputs) -> dict | None:
     else the inputs ``N`` [rev/min] and ``torque`` [N m] taken as delivered."""
     demand = None
     if "N" in inputs and "torque" in inputs:
-        demand = 2 * math.pi * inputs["N"] / 60 * inputs["torque"]
+        demand = brake_power(inputs["N"], inputs["torque"])  # Eq. 3.23
     power = obs.get("brake_power", demand)
     if power is None:
         return None

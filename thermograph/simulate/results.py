@@ -12,6 +12,8 @@ from thermograph.files import atomic_write_text
 KELVIN = 273.15
 #: Physical bounds every run is checked against (Issue: reliability).
 T_MIN, T_MAX = 150.0, 1500.0
+#: The prefixed columns of ``timeseries.csv`` in their order, with their units (temperatures in degC in files).
+COLUMN_UNITS = {"T:": "degC", "Q:": "W", "P:": "W", "FMEP:": "kPa", "mdot:": "kg/s", "H:": "W"}
 
 
 @dataclass
@@ -84,13 +86,10 @@ class Result:
         import pandas as pd
         obs = self.observables
         cols = {"time_s": self.time}
-        for k, v in obs.items():
-            if k.startswith("T:"):
-                cols[k] = v - KELVIN
-        for prefix in ("Q:", "P:", "FMEP:", "mdot:", "H:"):
+        for prefix in COLUMN_UNITS:  # the column order of timeseries.csv
             for k, v in obs.items():
                 if k.startswith(prefix):
-                    cols[k] = v
+                    cols[k] = v - KELVIN if prefix == "T:" else v
         for k, v in obs.items():
             if ":" not in k:
                 cols[k] = v
@@ -103,10 +102,9 @@ class Result:
     def units(self) -> dict[str, str]:
         """The unit of every column of :meth:`frame` (``timeseries.csv``), in its order."""
         g = self.model.graph
-        prefix_units = {"T:": "degC", "Q:": "W", "P:": "W", "FMEP:": "kPa", "mdot:": "kg/s", "H:": "W"}
         out = {"time_s": "s"}
-        for prefix in prefix_units:
-            out.update({k: prefix_units[prefix] for k in self.observables if k.startswith(prefix)})
+        for prefix, unit in COLUMN_UNITS.items():
+            out.update({k: unit for k in self.observables if k.startswith(prefix)})
         signals = g.signal_rows()
         for k in self.observables:
             if ":" not in k:

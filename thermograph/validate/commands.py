@@ -64,8 +64,8 @@ def _measured_beyond_rated(graph, meas) -> list[str]:
     cols = {k: meas.inputs[k] for k in ("N", "torque") if k in meas.inputs}
     if not cols or meas.time.size < 2:
         return []
-    lines = beyond_rated(DriveCycle("measured", meas.time, cols), op.get("max_speed_rpm"), op.get("max_torque_Nm"))
-    return [line.replace("the cycle asks for", "the measured test has") for line in lines]
+    return beyond_rated(DriveCycle("measured", meas.time, cols), op.get("max_speed_rpm"), op.get("max_torque_Nm"),
+                        subject="the measured test has")
 
 
 def _patched_path(source: str, out: Path, n: int, force: bool = False) -> Path:
