@@ -50,6 +50,23 @@ def test_noise_floor_correlated_noise():
     assert metrics.noise_floor(e) == pytest.approx(1.0, rel=0.08)
 
 
+def test_noise_floor_window_in_seconds_for_a_logger_interpolating_a_slower_sensor():
+    # a 1 Hz thermocouple of unit white noise logged at 10 Hz by linear interpolation: between two
+    # readings a and b the logged noise is (1 - u) a + u b, whose mean square over u in [0, 1] is
+    # 1/3 + 1/3 = 2/3, so the per-sample RMS noise is sqrt(2/3) = 0.816
+    rng = np.random.default_rng(3)
+    t1 = np.arange(0.0, 1800.0)
+    t10 = np.arange(0.0, 1799.0, 0.1)
+    curve = 300 + 60 * (1 - np.exp(-t10 / 400))
+    measured = curve + np.interp(t10, t1, rng.normal(size=t1.size))
+    assert metrics.samples_in(metrics.NOISE_WINDOW_S, t10) == 311
+    assert metrics.noise_floor(measured, curve, time=t10) == pytest.approx(np.sqrt(2 / 3), rel=0.1)
+    # a window of 31 samples (3.1 s) follows the interpolated noise and sees a third of it
+    assert metrics.noise_floor(measured, curve, window=31) < 0.4
+    # at 1 Hz the window in seconds is the 31 samples it always was
+    assert metrics.samples_in(metrics.NOISE_WINDOW_S, t1) == metrics.NOISE_WINDOW
+
+
 def test_effective_size_and_autocorrelation():
     assert metrics.effective_size(100, 0.0) == 100
     assert metrics.effective_size(100, 0.5) == pytest.approx(100 / 3)

@@ -278,7 +278,7 @@ def evaluate(meas: Measurements, setup: Setup, result, signals, floors=None, gra
         y = meas.signals[s]
         floor = (floors or {}).get(s)
         if floor is None:
-            floor = metrics.noise_floor(y[inside], m[inside])
+            floor = metrics.noise_floor(y[inside], m[inside], time=meas.time[inside])
         noise[s] = floor
         overall[s] = metrics.table(y, m, floor)
         by_phase[s] = {label: metrics.table(np.where(mask, y, np.nan), m, floor) for label, mask in phases.items()

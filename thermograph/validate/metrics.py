@@ -3,7 +3,7 @@
 Every metric takes measured values and model values at the same sample times
 (NaN where a sample is missing, ignored). The noise floor of a channel is
 estimated from the data, not assumed: the model residual is high-pass filtered
-(a local quadratic Savitzky-Golay smoother over a window of samples removes the
+(a local quadratic Savitzky-Golay smoother over a 31 s window removes the
 slow, systematic part of the misfit) and the robust spread of what remains is the
 per-sample noise. See :func:`noise_floor`.
 """
@@ -16,13 +16,17 @@ from scipy.signal import savgol_filter
 
 from thermograph.simulate.crossing import first_crossing
 
-#: Samples in the high-pass window of the noise floor (odd); 31 one-second samples
-#: are short against warm-up time scales (minutes) and long against sensor noise correlation (a few s).
+#: Span of the high-pass window of the noise floor [s]: short against warm-up time scales (minutes) and
+#: long against sensor noise correlation (a few s, also a logger interpolating a slower sensor).
+NOISE_WINDOW_S = 31.0
+#: Samples in that window at one sample a second (odd), used when no sample times are given.
 NOISE_WINDOW = 31
 #: Consistency factor of the median absolute deviation for a normal distribution.
 MAD_TO_SIGMA = 1.4826
 #: Spikes beyond this many robust deviations are clipped before the RMS of the noise.
 CLIP = 5.0
+#: Span of the running median of the local robust deviation [s] (101 samples at 1 Hz).
+LOCAL_S = 101.0
 LOCAL = 101
 #: Warm-up stages by coolant temperature [K]: below 50 degC cold, 50-80 degC warming, above warm.
 STAGES = (("cold", -np.inf, 323.15), ("warming", 323.15, 353.15), ("warm", 353.15, np.inf))
@@ -82,7 +86,22 @@ def highpass(x, window: int = NOISE_WINDOW) -> tuple[np.ndarray, float]:
     return x - smooth, 1.0 - float(h0)
 
 
-def noise_floor(measured, model=None, window: int = NOISE_WINDOW) -> float:
+def samples_in(seconds: float, time=None, default: int = NOISE_WINDOW) -> int:
+    """Odd number of samples spanning ``seconds`` [s] at the median spacing of ``time`` [s] (``default``
+    without times). A window counted in samples would shrink with the logging rate: at 10 Hz, 31 samples
+    are 3.1 s, within which a logger interpolating a 1 Hz sensor makes the noise look smooth."""
+    if time is None:
+        return default
+    t = np.asarray(time, dtype=float)
+    dt = np.diff(t[np.isfinite(t)])
+    dt = dt[dt > 0]
+    if not dt.size:
+        return default
+    n = int(round(seconds / float(np.median(dt))))
+    return max(5, n + 1 - n % 2)
+
+
+def noise_floor(measured, model=None, window: int | None = None, time=None) -> float:
     """Per-sample measurement noise [unit of the signal], estimated from the residual.
 
     Parameters
@@ -92,18 +111,21 @@ def noise_floor(measured, model=None, window: int = NOISE_WINDOW) -> float:
     model
         Model values at the same samples (None: the measurement alone is filtered).
     window
-        High-pass window in samples (odd).
+        High-pass window in samples (odd); by default :data:`NOISE_WINDOW_S` seconds of ``time``
+        (:data:`NOISE_WINDOW` samples without ``time``).
+    time
+        Sample times [s], which set the windows' lengths in samples.
 
     Notes
     -----
     The residual ``r = measured - model`` is split by a local quadratic smoother
-    (Savitzky and Golay 1964) over ``window`` samples; the systematic misfit is slow
+    (Savitzky and Golay 1964) over ``window`` samples (31 s); the systematic misfit is slow
     and stays in the smooth part. What the model predicts fast (FMEP following
     speed steps) can leave a scaled copy of its own high-pass part in the residual
     when a multiplicative effect is missing: that copy is regressed out first.
     The spread is the RMS of the high-pass residual with spikes beyond five local
     robust deviations (1.4826 x a running median of the absolute deviation over
-    101 samples) clipped, corrected
+    101 s) clipped, corrected
     by the smoother's variance factor ``1 - h0``: the RMS noise an RMSE is held
     against, also when the noise grows with the reading (fuel flow). For white
     noise the estimate is unbiased; for noise correlated over fewer samples than
@@ -115,6 +137,9 @@ def noise_floor(measured, model=None, window: int = NOISE_WINDOW) -> float:
     ok = np.isfinite(y) & np.isfinite(m)
     if ok.sum() < 3:
         return float("nan")
+    t = None if time is None else np.asarray(time, dtype=float)[ok]
+    window = samples_in(NOISE_WINDOW_S, t) if window is None else window
+    local_n = samples_in(LOCAL_S, t, LOCAL)
     r, fac = highpass(y[ok] - m[ok], window)
     if model is not None:
         hm, _ = highpass(m[ok], window)
@@ -123,9 +148,9 @@ def noise_floor(measured, model=None, window: int = NOISE_WINDOW) -> float:
             r = r - (r @ hm) / d * hm
     r = r - np.median(r)
     # RMS of what remains with spikes clipped at CLIP local robust deviations (a running median of |r| over
-    # LOCAL samples): for Gaussian noise the same as the MAD estimate, and for noise that grows with the
+    # LOCAL_S seconds): for Gaussian noise the same as the MAD estimate, and for noise that grows with the
     # reading (fuel flow, a few % of it) the RMS noise that an RMSE is held against
-    local = MAD_TO_SIGMA * median_filter(np.abs(r), size=min(LOCAL, r.size), mode="nearest")
+    local = MAD_TO_SIGMA * median_filter(np.abs(r), size=min(local_n, r.size), mode="nearest")
     floor = MAD_TO_SIGMA * float(np.median(np.abs(r)))
     lim = CLIP * np.maximum(local, 0.1 * floor)
     if not np.any(lim > 0):
@@ -167,7 +192,7 @@ KELVIN = 273.15
 WARM_UP_K = tuple(KELVIN + c for c in (40.0, 60.0, 80.0, 90.0))
 
 
-def warm_up_times(time, measured, model, levels=WARM_UP_K, window: int = NOISE_WINDOW) -> dict:
+def warm_up_times(time, measured, model, levels=WARM_UP_K, window: int | None = None) -> dict:
     """When the model and the measurement first reach each temperature level [K], and model minus measured [s].
 
     The measurement is smoothed first (the quadratic Savitzky-Golay smoother of :func:`highpass`), so that
@@ -180,6 +205,7 @@ def warm_up_times(time, measured, model, levels=WARM_UP_K, window: int = NOISE_W
     ok = np.isfinite(y)
     if ok.sum() < 5:
         return {}
+    window = samples_in(NOISE_WINDOW_S, t[ok]) if window is None else window
     ys = y[ok] - highpass(y[ok], window)[0]
     out = {}
     for level in levels:
