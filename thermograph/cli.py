@@ -18,6 +18,8 @@ KELVIN = 273.15
 #: Longest run [s]: outputs are 1 s samples of every signal (8 h took 583 MB; 1e7 s was killed at 24 GB).
 MAX_RUN_S = 5.0e5
 DEFAULT_AMBIENT_DEGC = 25.0
+AMBIENT_HELP = ("test cell temperature in degC for the whole run (default: the --start soak temperature, else the "
+                "Operating sheet's ambient_degC); with --start, an engine restarted warmer or colder than the cell")
 #: Defining cells of the items of the workbook loaded last ("node s1" -> "Nodes!A7"), so that an error found
 #: later (compiling, e.g. an algebraic loop at "node s1") still names the cell.
 _CELLS: dict[str, str] = {}
@@ -33,7 +35,9 @@ def load_graph(source: str):
 
 
 def _schedule(model, cycle_spec: str, start: str, ambient_degC: float = DEFAULT_AMBIENT_DEGC,
-              cycle_cell: str | None = None):
+              cycle_cell: str | None = None, cell_degC: float | None = None):
+    """The cycle, its schedule and the start. A start in degC is a soak: the test cell at that temperature too,
+    unless ``cell_degC`` (--ambient) sets the cell apart (a warm engine restarted in a 25 degC cell)."""
     from thermograph.engine.cycles import get_cycle
     from thermograph.simulate import Schedule
     from thermograph.simulate.results import T_MAX, T_MIN
@@ -53,9 +57,12 @@ def _schedule(model, cycle_spec: str, start: str, ambient_degC: float = DEFAULT_
         except ValueError:
             raise ThermographError(f"--start must be cold, hot or a temperature in degC, not {start!r}") from None
         T_start = T_amb
-    if not T_MIN <= T_amb <= T_MAX:  # the run would break the physical bounds at t = 0
-        raise ThermographError(f"the start or ambient temperature {T_amb - KELVIN:g} degC lies outside the physical "
-                               f"bounds of a run, {T_MIN - KELVIN:g} to {T_MAX - KELVIN:g} degC")
+    if cell_degC is not None:
+        T_amb = float(cell_degC) + KELVIN
+    for T in (T_amb, T_start):
+        if isinstance(T, float) and not T_MIN <= T <= T_MAX:  # the run would break the physical bounds at t = 0
+            raise ThermographError(f"the start or ambient temperature {T - KELVIN:g} degC lies outside the physical "
+                                   f"bounds of a run, {T_MIN - KELVIN:g} to {T_MAX - KELVIN:g} degC")
     if "T_amb" in model.inputs and "T_amb" not in sched.signals:
         sched.signals["T_amb"] = T_amb
     return cycle, sched, T_start
@@ -135,7 +142,8 @@ def cmd_run(args) -> int:
         start = "hot"  # a coolant plunge is a test of the fully warm engine (thesis Section 4.8)
     model = compile_graph(graph)
     cycle, sched, T_start = _schedule(model, cycle_spec, start, op.get("ambient_degC", DEFAULT_AMBIENT_DEGC),
-                                      cycle_cell=None if args.cycle else _CELLS.get("operating cycle"))
+                                      cycle_cell=None if args.cycle else _CELLS.get("operating cycle"),
+                                      cell_degC=args.ambient)
     rated = _before_the_run(args, model, cycle, sched, op, T_start, imposed)
     if not args.quiet:
         print(f"thermograph: {graph.name}: {model.n} states, {len(model.algebraic_nodes)} algebraic nodes "
@@ -288,7 +296,8 @@ def cmd_sweep(args) -> int:
     model = compile_graph(graph)
     cycle, sched, T_start = _schedule(model, args.cycle or op.get("cycle", "anedc"), start,
                                       op.get("ambient_degC", DEFAULT_AMBIENT_DEGC),
-                                      cycle_cell=None if args.cycle else _CELLS.get("operating cycle"))
+                                      cycle_cell=None if args.cycle else _CELLS.get("operating cycle"),
+                                      cell_degC=args.ambient)
     if T_start == "hot":
         raise ThermographError("a sweep starts cold or from a temperature in degC (--start), not hot")
     vary = parse_varies(args.vary)
@@ -332,8 +341,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("workbook", help="engine workbook (.xlsx) or 'demo'")
     r.add_argument("--cycle", help="anedc, nedc, anedc-stop-start, plunge, fixed:RPM:NM:SECONDS or FILE.csv")
     r.add_argument("--start", help="cold, hot or a start temperature in degC (a soak: the test cell and every node "
-                                   "without its own Nodes 'initial' at that temperature; default: the workbook's "
-                                   "Operating sheet)")
+                                   "without its own Nodes 'initial' at that temperature, the cell unless --ambient; "
+                                   "default: the workbook's Operating sheet)")
+    r.add_argument("--ambient", type=float, metavar="DEGC",
+                   help=AMBIENT_HELP)
     r.add_argument("--out", default="out", help="output folder (default ./out)")
     r.add_argument("--quiet", action="store_true", help="print nothing but errors")
     r.add_argument("--method", default=RUN_METHODS[0], choices=RUN_METHODS,
@@ -361,6 +372,7 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--cycle", help="as for run (default: the workbook's)")
     sw.add_argument("--start", help="cold or a start temperature in degC, every node and the test cell at it "
                                     "(default: the workbook's)")
+    sw.add_argument("--ambient", type=float, metavar="DEGC", help=AMBIENT_HELP)
     sw.add_argument("--out", default="out", help="output folder for sweep.csv and sweep.json (default ./out)")
     sw.add_argument("--quiet", action="store_true", help="print nothing but errors")
     sw.set_defaults(func=cmd_sweep)

@@ -170,6 +170,23 @@ def test_a_soak_start_names_the_nodes_that_keep_their_own_start_temperature(tmp_
     assert float(first["T:sump"]) == pytest.approx(30.0) and float(first["T:block"]) == pytest.approx(-7.0)
 
 
+def test_ambient_sets_the_test_cell_apart_from_a_warm_restart(tmp_path, capsys):
+    # a warm engine (70 degC) restarted in a 25 degC cell: without --ambient the cell would be soaked at 70 too
+    import csv
+    args = ["run", "viper", "--start", "70", "--cycle", "fixed:1500:20:120"]
+    assert main(args + ["--ambient", "25", "--out", str(tmp_path / "a")]) == 0
+    assert main(args + ["--out", str(tmp_path / "b")]) == 0
+    first = next(csv.DictReader((tmp_path / "a" / "timeseries.csv").open()))
+    assert float(first["T:sump"]) == pytest.approx(70.0) and float(first["T:ambient"]) == pytest.approx(25.0)
+    a, b = (json.loads((tmp_path / d / "summary.json").read_text()) for d in "ab")
+    assert a["ambient_degC"] == pytest.approx(25.0) and b["ambient_degC"] == pytest.approx(70.0)
+    # the cooler cell takes more heat from the engine's outer walls
+    assert a["energy"]["ambient"] > b["energy"]["ambient"] + 1.0
+    capsys.readouterr()
+    assert main(args + ["--ambient", "-200", "--out", str(tmp_path / "c")]) == 2  # T_MIN is 150 K
+    assert "ambient temperature -200 degC lies outside the physical bounds" in capsys.readouterr().err
+
+
 def test_run_warns_beyond_the_engines_rated_range(tmp_path, capsys):
     # VIPER's Operating sheet: 340 N m full load (177 kW version), 6500 rev/min; 900 N m is 56 bar BMEP
     assert main(["run", "viper", "--cycle", "fixed:2000:900:30", "--out", str(tmp_path)]) == 0

@@ -240,6 +240,8 @@ def engine_summary(result, cycle=None, start=None) -> dict:
     if start is not None:
         out["start"] = str(start)
     inputs = dict(zip(model.inputs, result.U))
+    if "T_amb" in inputs and len(t):
+        out["ambient_degC"] = float(inputs["T_amb"][0]) - KELVIN  # the test cell at the start
     brake = _brake_work(t, obs, inputs)
     work = friction_work(result)
     friction_by_group = {grp: 0.0 for grp in FRICTION_GROUPS}
