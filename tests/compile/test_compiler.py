@@ -1,5 +1,7 @@
 """The compiler: derived equations equal hand-derived ones, generated code equals sympy, Jacobian, cache."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -183,6 +185,39 @@ def test_a_damaged_cache_entry_is_compiled_again(tmp_path, monkeypatch):
     u = np.array([1500.0, 293.15])
     np.testing.assert_array_equal(first.rhs(0, z, u, np.zeros(0)), again.rhs(0, z, u, np.zeros(0)))
     assert compile_graph(g).info.cached  # and stored whole again
+
+
+def test_an_edited_correlation_does_not_load_code_generated_before_the_edit(tmp_path, monkeypatch):
+    # the fingerprint spells oil_pump_fmep(...) by name: the key must also follow the code behind the name
+    from thermograph.compile import cache
+    monkeypatch.setenv("THERMOGRAPH_CACHE", str(tmp_path))
+    g = engine()
+    compile_graph(g)
+    assert compile_graph(g).info.cached
+    monkeypatch.setattr(cache, "code_digest", lambda: "edited")
+    assert not compile_graph(g).info.cached
+
+
+def test_code_digest_follows_the_physics_source(tmp_path, monkeypatch):
+    import shutil
+
+    import thermograph
+    from thermograph.compile import cache
+    root = tmp_path / "thermograph"
+    for layer in ("physics", "compile", "graph"):
+        shutil.copytree(Path(thermograph.__file__).parent / layer, root / layer,
+                        ignore=shutil.ignore_patterns("__pycache__"))
+    (root / "__init__.py").write_text("")
+    monkeypatch.setattr(thermograph, "__file__", str(root / "__init__.py"))
+    cache.code_digest.cache_clear()
+    try:
+        before = cache.code_digest()
+        f = root / "physics" / "friction.py"
+        f.write_text(f.read_text().replace("alpha=8.0", "alpha=8.5"))
+        cache.code_digest.cache_clear()
+        assert cache.code_digest() != before
+    finally:
+        cache.code_digest.cache_clear()
 
 
 def test_compiled_model_is_frozen_against_graph_edits():

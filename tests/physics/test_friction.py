@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 import sympy as sp
 
@@ -149,6 +150,16 @@ def test_pumps_table_4_1_and_aNEDC_fuel_shares():
     c, o, fu = f.coolant_pump_fmep(1000), f.oil_pump_fmep(1000), f.fuel_pump_fmep(1000)
     assert o / c == pytest.approx(21 / 8.8, rel=0.25)
     assert fu / c == pytest.approx(4.3 / 8.8, rel=0.25)
+
+
+def test_oil_pump_speed_part_held_at_zero_beyond_the_fit():
+    # Table 4.1's speed part 0.004 N - 1e-6 N^2 is zero at 4000 rpm and negative beyond (5500 rpm: 22 - 30.25
+    # = -8.25 kPa, times a cold start's viscosity factor of 5: -41 kPa); the pump draws alpha = 8 kPa there
+    assert f.oil_pump_fmep(4000) == pytest.approx(8.0)
+    assert f.oil_pump_fmep(5500) == pytest.approx(8.0)
+    assert f.oil_pump_fmep(5500, factor=5.0) == pytest.approx(8.0)
+    assert f.oil_pump_fmep(3000, factor=5.0) == pytest.approx(8 + 5 * (12 - 9))  # the tested range unchanged
+    assert np.all(f.oil_pump_fmep(np.linspace(0, 8000, 81), 5.0) >= 8.0)
 
 
 def test_term_table_is_consistent():

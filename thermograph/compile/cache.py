@@ -10,6 +10,7 @@ half-written entry.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
@@ -27,7 +28,22 @@ def cache_dir() -> Path | None:
 
 
 def key(fingerprint: str, codegen_version: int) -> str:
-    return f"{fingerprint[:40]}-g{codegen_version}-v{thermograph.__version__}"
+    return f"{fingerprint[:40]}-g{codegen_version}-v{thermograph.__version__}-{code_digest()}"
+
+
+@functools.lru_cache(maxsize=1)
+def code_digest() -> str:
+    """Digest of the source of the layers whose code the generated module contains.
+
+    A graph's fingerprint spells a correlation by its name (``oil_pump_fmep(...)``), not by its body, so an
+    edited correlation, compiler or graph module must not load code generated before the edit."""
+    root = Path(thermograph.__file__).parent
+    h = hashlib.sha256()
+    for layer in ("physics", "compile", "graph"):
+        for f in sorted((root / layer).rglob("*.py")):
+            h.update(f.relative_to(root).as_posix().encode())
+            h.update(f.read_bytes())
+    return h.hexdigest()[:12]
 
 
 def load(k: str):

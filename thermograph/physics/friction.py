@@ -699,11 +699,14 @@ def oil_pump_fmep(N, factor=1.0, alpha=8.0, beta=0.004, gamma=-1e-6):
 
     Notes
     -----
-    Eq. 4.10 with Table 4.1 (pump table), n = 0.6 on bulk oil. Valid over the tested
-    speed range: the negative gamma makes the speed part fall beyond 2000 rpm and turn
-    negative beyond 4000 rpm (12 kPa at 2000 rpm, 8 kPa at 4000 rpm fully warm).
+    Eq. 4.10 with Table 4.1 (pump table), n = 0.6 on bulk oil: 12 kPa at 2000 rpm,
+    8 kPa at 4000 rpm fully warm. The negative gamma makes the fitted speed part fall
+    beyond 2000 rpm and turn negative beyond -beta/gamma = 4000 rpm, outside the
+    tested range; a pump does not give the crankshaft work, so thermograph holds the
+    speed part at zero there (the pump draws alpha; the viscosity factor of a cold
+    start would otherwise multiply a negative part, -64 kPa at 6500 rpm and 20 degC).
     """
-    return pump_fmep(N, alpha, beta, gamma, factor)
+    return alpha + m.maximum(beta * N + gamma * N ** 2, 0.0) * factor
 
 
 def fuel_pump_fmep(N, factor=1.0, alpha=1.72, beta=0.00069, gamma=1.2e-7):
