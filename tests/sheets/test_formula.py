@@ -297,6 +297,15 @@ SYNTAX = [
             "to multiply: write 2*x...)"),
     ("=x y", "character 4: expected an operator or the end of the formula after the name x, "
              "found the name y (Excel needs * to multiply)"),
+    # a unit typed after the number: the SI value to write, not "write 71.9*mm"
+    ("71.9 mm", "character 6: a cell holds a number or a formula without a unit (the unit is the row's unit "
+                "column or the column's, in SI): write 0.0719 for 71.9 mm (m)"),
+    ("=2bar", "character 3: a cell holds a number or a formula without a unit (the unit is the row's unit column "
+              "or the column's, in SI): write 200000 for 2 bar (Pa)"),
+    ("90 degC", "character 4: a cell holds a number or a formula without a unit (the unit is the row's unit "
+                "column or the column's, in SI): write 363.15 for 90 degC (K = degC + 273.15)"),
+    ("22 kg", "character 4: a cell holds a number or a formula without a unit (the unit is the row's unit "
+              "column or the column's, in SI): write 22"),
     ("=SQRT (2)", "character 7: expected an operator or the end of the formula after the "
                   "name SQRT, found '(' (no space is allowed between a function name and "
                   "its '(')"),

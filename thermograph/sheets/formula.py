@@ -102,6 +102,41 @@ _BINDING = {"=": 1, "<>": 1, "<": 1, ">": 1, "<=": 1, ">=": 1, "+": 3, "-": 3, "
             "^": 5}
 
 
+#: Parameter units that are not the SI unit thermograph computes in: unit -> (SI unit, factor to it).
+NOT_SI = {"mm": ("m", 1e-3), "cm": ("m", 1e-2), "km": ("m", 1e3), "mm^2": ("m^2", 1e-6), "mm2": ("m^2", 1e-6),
+          "cm^2": ("m^2", 1e-4), "cm2": ("m^2", 1e-4), "mm^3": ("m^3", 1e-9), "cm^3": ("m^3", 1e-6),
+          "cm3": ("m^3", 1e-6), "cc": ("m^3", 1e-6), "l": ("m^3", 1e-3), "litre": ("m^3", 1e-3),
+          "liter": ("m^3", 1e-3), "ml": ("m^3", 1e-6), "g": ("kg", 1e-3), "mg": ("kg", 1e-6), "bar": ("Pa", 1e5),
+          "mbar": ("Pa", 100.0), "mpa": ("Pa", 1e6), "kw": ("W", 1e3), "mw": ("W", 1e6), "degc": ("K", 1.0),
+          "°c": ("K", 1.0), "min": ("s", 60.0), "h": ("s", 3600.0), "ms": ("s", 1e-3), "l/min": ("m^3/s", 1 / 60000),
+          "kg/h": ("kg/s", 1 / 3600), "g/s": ("kg/s", 1e-3)}
+
+#: The SI units thermograph computes in, as a unit column writes them (lower case, no spaces).
+SI_UNITS = frozenset({"m", "m^2", "m2", "m^3", "m3", "kg", "k", "w", "s", "j", "pa", "kg/s", "m/s", "j/k", "w/k",
+                      "k/w", "j/(kgk)", "w/(mk)", "w/(m^2k)", "pas", "pa*s", "kg/m^3", "rev/min", "rpm", "nm"})
+
+
+def unit_hint(text: str, end: int) -> str | None:
+    """The message for a number followed by a unit and nothing else (``71.9 mm``), or None.
+
+    A cell holds a number or a formula: its unit belongs to the row's unit column, in SI."""
+    number, unit = text[:end].strip().lstrip("="), text[end:].strip()
+    key = unit.replace(" ", "").lower()
+    si = NOT_SI.get(key) or ((unit, 1.0) if key in SI_UNITS else None)
+    if si is None or not number:
+        return None
+    try:
+        value = float(number)
+    except ValueError:
+        return None
+    lead = "a cell holds a number or a formula without a unit (the unit is the row's unit column or the column's, in SI)"
+    if si[0] == "K" and key in ("degc", "°c"):
+        return f"{lead}: write {value + 273.15:g} for {number} {unit} (K = degC + 273.15)"
+    if si[1] == 1.0:
+        return f"{lead}: write {number}"
+    return f"{lead}: write {value * si[1]:g} for {number} {unit} ({si[0]})"
+
+
 # --- errors -----------------------------------------------------------------------------
 
 def _excerpt(text: str, pos: int, width: int = 70) -> tuple[str, int]:
@@ -193,6 +228,8 @@ def _tokenize(text: str, start: int, location: str | None):
                 fail(j, f"malformed number {literal!r}: an exponent needs digits, e.g. 1E-3")
             if after == ".":
                 fail(j, f"malformed number {literal!r}: a number has one decimal point")
+            if (after.isalnum() or after == "_") and unit_hint(text, j):
+                fail(j, unit_hint(text, j))
             if after.isalnum() or after == "_":
                 fail(j, f"expected an operator after the number {_clip(text[i:j])}, found "
                         f"{after!r} (Excel needs * to multiply: write {_clip(text[i:j])}*"
@@ -389,6 +426,8 @@ class _Parser:
             message += " (no space is allowed between a function name and its '(')"
         elif function is not None:
             message += f" ({function.name} is a function: write {function.name}(...))"
+        elif prev.kind == "NUM" and tok.kind == "NAME" and unit_hint(self.text, prev.pos + len(prev.text)):
+            return unit_hint(self.text, prev.pos + len(prev.text))
         elif tok.kind == "COMMA" and inside is None and prev.kind == "NUM":
             message += " (write decimals with '.', e.g. 0.5; ',' separates function arguments)"
         elif tok.kind in ("NUM", "NAME", "FUNC", "LPAREN"):

@@ -23,7 +23,7 @@ from thermograph.files import atomic_save_workbook
 from thermograph.graph import EngineGraph
 from thermograph.graph.model import FRICTION_TOTAL, STANDARD_INPUTS, valid_name
 from thermograph.sheets import schema
-from thermograph.sheets.formula import NameTable, name_problem, parse_formula, to_excel
+from thermograph.sheets.formula import NOT_SI, NameTable, name_problem, parse_formula, to_excel
 from thermograph.sheets.functions import REGISTRY
 
 #: Limits checked in the zip directory before openpyxl opens the file.
@@ -175,15 +175,6 @@ class _Sheet:
                 continue
             self.rows.append(values)
 
-
-#: Parameter units that are not the SI unit thermograph computes in: unit -> (SI unit, factor to it).
-_NOT_SI = {"mm": ("m", 1e-3), "cm": ("m", 1e-2), "km": ("m", 1e3), "mm^2": ("m^2", 1e-6), "mm2": ("m^2", 1e-6),
-           "cm^2": ("m^2", 1e-4), "cm2": ("m^2", 1e-4), "mm^3": ("m^3", 1e-9), "cm^3": ("m^3", 1e-6),
-           "cm3": ("m^3", 1e-6), "cc": ("m^3", 1e-6), "l": ("m^3", 1e-3), "litre": ("m^3", 1e-3),
-           "liter": ("m^3", 1e-3), "ml": ("m^3", 1e-6), "g": ("kg", 1e-3), "mg": ("kg", 1e-6), "bar": ("Pa", 1e5),
-           "mbar": ("Pa", 100.0), "mpa": ("Pa", 1e6), "kw": ("W", 1e3), "mw": ("W", 1e6), "degc": ("K", 1.0),
-           "°c": ("K", 1.0), "min": ("s", 60.0), "h": ("s", 3600.0), "ms": ("s", 1e-3), "l/min": ("m^3/s", 1 / 60000),
-           "kg/h": ("kg/s", 1 / 3600), "g/s": ("kg/s", 1e-3)}
 
 #: The keys of the Operating sheet (the command line's defaults and the engine's name and swept volume).
 OPERATING_KEYS = ("cycle", "start", "ambient_degC", "hot_start", "engine", "displacement", "max_speed_rpm",
@@ -455,7 +446,7 @@ class _Reader:
             col = "value"
             e = self.formula(row, col, required=True)
             unit = self.text(row, "unit")
-            si = _NOT_SI.get(unit.strip().replace(" ", "").lower()) if unit else None
+            si = NOT_SI.get(unit.strip().replace(" ", "").lower()) if unit else None
             if si is not None:  # the value would be taken as SI: 87.5 "mm" as a bore of 87.5 m
                 how = "degC + 273.15" if si[0] == "K" else f"x {si[1]:g}"
                 P.add(row["unit"][1], f"unit {unit!r}: thermograph takes every value as written, in SI units; "
