@@ -58,6 +58,13 @@ def test_graph_error_is_a_thermograph_error():
     (lambda g: g.exchanger("x14", "gallery", "block", 0.2), r"link x14: an exchanger joins two fluids; node block"),
     (lambda g: g.exchanger("x15", "gallery", "sump", 1.5, mdot_b=0.1), r"link x15: effectiveness must lie in"),
     (lambda g: g.switch("sw", 0) and g.event("ev", 1.0, {"nosuch": 1}), r"event ev: 'nosuch' is not a switch"),
+    # a degC value in a K cell: 20 K would fail the run's 150-1500 K bounds at t = 0, after writing its outputs
+    (lambda g: g.boundary("cell", 20.0) and g.convection("x16", "block", "cell", area=1.0, h=1.0),
+     r"node cell: temperature 20 K lies outside the physical bounds of a run, 150-1500 K; temperatures are in K: "
+     r"did you mean 20 degC, 293.15 K\?"),
+    (lambda g: g.set_initial("sump", 80.0), r"node sump: start temperature \(initial\) 80 K lies outside"),
+    (lambda g: g.set_initial("block", 2000.0), r"node block: start temperature \(initial\) 2000 K lies outside the "
+     r"physical bounds of a run, 150-1500 K$"),
 ])
 def test_invalid_graph_names_the_item(mutate, message):
     g = base()

@@ -20,6 +20,9 @@ from thermograph.graph import parameters as parammod
 from thermograph.graph.elements import FRICTION_GROUPS, LINK_KINDS, NODE_KINDS
 from thermograph.physics import registry
 
+#: Physical bounds of a node temperature [K]: below any engine's cold start, above any metal's melting point.
+#: Every run is checked against them (simulate.guard); set temperatures are checked before it.
+T_MIN, T_MAX = 150.0, 1500.0
 # Temperatures [K] at which value checks are made: a cold start, mid warm-up, fully warm.
 _CHECK_TEMPERATURES = (263.15, 320.0, 375.0)
 _FLOW_KINDS = ("fluid", "stream", "film", "boundary")
@@ -286,6 +289,10 @@ class _Checker:
                 positive(f"node {n.name}: specific heat [J/(kg K)]", n.cp)
             if n.temperature is not None:
                 positive(f"node {n.name}: temperature [K]", n.temperature)
+                self._in_bounds(f"node {n.name}: temperature", n.temperature, pts)
+        for node, expr in g.initial.items():
+            if node in g.nodes:
+                self._in_bounds(f"node {node}: start temperature (initial)", expr, pts)
         for lk in g.links.values():
             for k, v in lk.params.items():
                 if k in ("area", "dx", "dx_a", "dx_b", "k_a", "k_b", "R", "cp_b"):
@@ -319,6 +326,15 @@ class _Checker:
                     break
         self._mass(pts)
         self._cp()
+
+    def _in_bounds(self, label, expr, pts):
+        """A set temperature [K] outside T_MIN-T_MAX fails every run at t = 0: say so before, with the likely slip."""
+        for v in self._at(expr, pts):
+            if v is not None and not T_MIN <= v <= T_MAX:
+                hint = (f"; temperatures are in K: did you mean {v:g} degC, {v + 273.15:g} K?"
+                        if T_MIN <= v + 273.15 <= T_MAX else "")
+                self.bad(f"{label} {v:g} K lies outside the physical bounds of a run, {T_MIN:g}-{T_MAX:g} K{hint}")
+                return
 
     def _exchanger(self, lk):
         g = self.g

@@ -8,10 +8,9 @@ from pathlib import Path
 import numpy as np
 
 from thermograph.files import atomic_write_text
+from thermograph.graph.validation import T_MAX, T_MIN  # the physical bounds every run is checked against
 
 KELVIN = 273.15
-#: Physical bounds every run is checked against (Issue: reliability).
-T_MIN, T_MAX = 150.0, 1500.0
 #: The prefixed columns of ``timeseries.csv`` in their order, with their units (temperatures in degC in files).
 COLUMN_UNITS = {"T:": "degC", "Q:": "W", "P:": "W", "FMEP:": "kPa", "mdot:": "kg/s", "H:": "W"}
 
