@@ -31,6 +31,8 @@ def load_graph(source: str):
     from thermograph.engine.sources import load_engine
     graph = load_engine(source)
     _CELLS.update(graph.metadata.get("cells", {}))  # where each Operating item sits, for error messages
+    for line in graph.metadata.get("warnings", []):  # the workbook reads, but not as Excel shows it
+        print(f"thermograph: warning: {line}", file=sys.stderr)
     return graph
 
 

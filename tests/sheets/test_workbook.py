@@ -100,6 +100,32 @@ def test_parameter_formulas_are_excel_formulas_over_defined_names(tmp_path):
     assert wb["Events"]["D3"].data_type == "s"
 
 
+def test_defined_names_off_their_rows_are_warned_about(tmp_path):
+    # Excel evaluates BORE through its defined name, thermograph reads the row: rows sorted after the names were
+    # made, or a row typed without a name, make Excel show other numbers than thermograph computes
+    path = write_workbook(_bore_graph(), tmp_path / "bore.xlsx")
+    assert read_workbook(path).metadata["warnings"] == []
+    wb = openpyxl.load_workbook(path)
+    ws = wb["Parameters"]
+    for c in "ABCDE":  # swap the BORE and STROKE rows, as a sort would; the names stay on B2 and B3
+        ws[f"{c}2"].value, ws[f"{c}3"].value = ws[f"{c}3"].value, ws[f"{c}2"].value
+    del wb.defined_names["A_piston"]
+    wb.save(path)
+    warnings = read_workbook(path).metadata["warnings"]
+    assert warnings == [
+        "Parameters!B2: the defined name STROKE refers to Parameters!B3, not to this row's value: Excel computes "
+        "the formulas that use STROKE from there and thermograph from this row (rows sorted or moved after the "
+        "names were made?); point the name at Parameters!B2 in Excel's Name Manager",
+        "Parameters!B3: the defined name BORE refers to Parameters!B2, not to this row's value: Excel computes "
+        "the formulas that use BORE from there and thermograph from this row (rows sorted or moved after the names "
+        "were made?); point the name at Parameters!B3 in Excel's Name Manager",
+        "Parameters!B4: parameter A_piston has no defined name: Excel gives #NAME? in formulas that use it; add it "
+        "in Excel's Name Manager (A_piston = 'Parameters'!$B$4)"]
+    # thermograph's values follow the rows
+    from thermograph.graph.parameters import resolve
+    assert resolve(read_workbook(path).parameters)["BORE"] == pytest.approx(0.0875)
+
+
 def test_editing_bore_changes_derived_quantities(tmp_path):
     path = write_workbook(_bore_graph(), tmp_path / "bore.xlsx")
     wb = openpyxl.load_workbook(path)

@@ -619,6 +619,7 @@ class _Reader:
                 P.add(loc, msg)
             P.raise_if_any()
         g.metadata["cells"] = dict(self.cells)
+        g.metadata["warnings"] = _defined_name_problems(wb, params)
         return g
 
     def _check_operating(self, op: dict):
@@ -683,6 +684,36 @@ class _Reader:
                 self.problems.add(loc, f"expected a number after '{name}:', found {val.strip()!r}")
                 return None
         return out
+
+
+def _defined_name_problems(wb, params) -> list[str]:
+    """Parameter rows whose Excel defined name is missing or refers to another cell.
+
+    thermograph reads a parameter from its row; Excel evaluates a formula's name through the workbook's defined
+    names. A row typed in Excel without adding its name gives #NAME? there, and rows sorted or moved after the
+    names were made leave each name on another row's value: Excel then shows other numbers than thermograph
+    computes, silently. Returns one warning per such row, naming its cells."""
+    names = {k.lower(): dn for k, dn in wb.defined_names.items()}
+    out = []
+    for n, row in params:
+        cell = row["value"][1]  # "Parameters!B7"
+        sheet, ref = cell.split("!")
+        dn = names.get(n.lower())
+        if dn is None:
+            absolute = "$" + re.sub(r"(\d+)", r"$\1", ref)  # B7 -> $B$7
+            out.append(f"{cell}: parameter {n} has no defined name: Excel gives #NAME? in formulas that use it; add "
+                       f"it in Excel's Name Manager ({n} = '{sheet}'!{absolute})")
+            continue
+        try:
+            dest = [(ws, r.replace("$", "")) for ws, r in dn.destinations]
+        except Exception:  # a name that is a formula or a constant, not a cell
+            dest = []
+        if dest != [(sheet, ref)]:
+            where = ", ".join(f"{ws}!{r}" for ws, r in dest) or repr(dn.attr_text)
+            out.append(f"{cell}: the defined name {n} refers to {where}, not to this row's value: Excel computes the "
+                       f"formulas that use {n} from there and thermograph from this row (rows sorted or moved after "
+                       f"the names were made?); point the name at {cell} in Excel's Name Manager")
+    return out
 
 
 def read_workbook(path) -> EngineGraph:
