@@ -269,6 +269,36 @@ def cmd_new(args) -> int:
     return 0
 
 
+def _assignment(text: str) -> tuple[str, float]:
+    """An argparse type: ``NAME=VALUE`` with a number in SI units (``BORE=0.0719``)."""
+    name, sep, value = text.partition("=")
+    try:
+        if not sep or not name.strip():
+            raise ValueError
+        return name.strip(), float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE with a number in SI units (BORE=0.0719), "
+                                         f"found {text!r}") from None
+
+
+def cmd_generate(args) -> int:
+    from thermograph.engine.generate import generate
+    from thermograph.sheets.workbook import write_workbook
+    if Path(args.path).suffix.lower() != ".xlsx":
+        raise ThermographError("an engine workbook is an .xlsx file; name it so (e.g. my_engine.xlsx)",
+                               location=str(args.path))
+    graph, notes = generate(args.like, dict(args.set or []), name=args.name, cylinders=args.cylinders,
+                            max_speed_rpm=args.max_speed, max_torque_Nm=args.max_torque)
+    path = write_workbook(graph, args.path, force=args.force)
+    from thermograph.graph.parameters import resolve
+    values = resolve(graph.parameters)
+    print(f"wrote {path}: {graph.name}, {values['V_SWEPT'] * 1e3:.3f} l swept, {values['M_METAL']:.1f} kg of "
+          f"metal, {len(graph.nodes)} nodes")
+    for line in notes:
+        print(f"  {line}")
+    return 0
+
+
 def cmd_study(args) -> int:
     from thermograph.studies.registry import run_study
     graph = load_graph(args.workbook)
@@ -358,6 +388,23 @@ def build_parser() -> argparse.ArgumentParser:
     n.add_argument("path", help="workbook to create (.xlsx)")
     n.add_argument("--force", action="store_true", help="overwrite an existing file")
     n.set_defaults(func=cmd_new)
+    gen = sub.add_parser("generate", help="write a new engine's workbook from its main dimensions (Tables 3.1-3.2) "
+                                          "on a shipped engine's circuit")
+    gen.add_argument("path", help="workbook to create (.xlsx)")
+    gen.add_argument("--like", default="viper", choices=("viper", "cvh"),
+                     help="the shipped engine whose oil circuit, friction and combustion rows it takes (default viper)")
+    gen.add_argument("--set", action="append", type=_assignment, metavar="NAME=VALUE",
+                     help="a Table 3.1-3.2 variable by its PROMETS name, in SI units (BORE=0.0719, NUM_CYL=3); "
+                          "repeat; the rest are the VIPER's")
+    gen.add_argument("--name", help="the engine's name (default: swept volume and cylinder count)")
+    gen.add_argument("--cylinders", default="single", choices=("single", "multi"),
+                     help="one representative cylinder (default) or one set of elements per cylinder")
+    gen.add_argument("--max-speed", type=float, metavar="RPM", help="rated speed limit [rev/min] (default: the "
+                     "VIPER's mean piston speed)")
+    gen.add_argument("--max-torque", type=float, metavar="NM", help="full-load torque [N m] (default: the VIPER's "
+                     "full-load BMEP)")
+    gen.add_argument("--force", action="store_true", help="overwrite an existing file")
+    gen.set_defaults(func=cmd_generate)
     st = sub.add_parser("study", help="run one of the thesis's studies (or all) and write tables, plots and a page")
     st.add_argument("name", help="hot-vs-cold, friction-fuel, oil-heating, cooler-effectiveness, local-temperature, "
                     "ancillary-pumps, stop-start, oil-heat-sources, bulk-vs-local, warm-up-friction or all")

@@ -50,6 +50,10 @@ def _f(promets: str, unit: str, description: str, table: str = "", kind: str = "
                            "table": table, "kind": kind})
 
 
+#: Largest length of Tables 3.1-3.2 taken as meant [m]; a main gallery of a large engine is about 1.5 m.
+MAX_LENGTH_M = 3.0
+
+
 @dataclass(frozen=True)
 class EngineDimensions:
     """Table 3.1 and 3.2 variables of an engine, bearings, galleries and scaling factors.
@@ -167,6 +171,9 @@ class EngineDimensions:
                            f"{'no liner' if name == 'LINER_TH' else 'unknown'}")
             elif kind in ("length", "conductivity", "volume", "factor", "angle") and not v > 0:
                 out.append(f"{name} = {v!r}: expected a positive value [{f.metadata['unit'] or '-'}]")
+            elif kind in ("length", "optional") and v > MAX_LENGTH_M:  # mm typed as m: 87.5 for 0.0875
+                out.append(f"{name} = {v!r} m: no engine dimension is {MAX_LENGTH_M:g} m or more; lengths are in m "
+                           f"(did you mean {v / 1000:g} m, {v:g} mm?)")
         if out:
             return out
         # geometric consistency the generator's templates rely on

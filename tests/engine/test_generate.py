@@ -1,0 +1,64 @@
+"""thermograph generate: a new engine from its main dimensions on a shipped circuit."""
+
+import math
+
+import pytest
+
+from thermograph.cli import main
+from thermograph.engine.generate import dimensions_with, generate, swept_volume
+from thermograph.errors import ThermographError
+from thermograph.graph.parameters import resolve
+from thermograph.sheets.workbook import read_workbook
+
+
+def test_a_generated_engine_has_its_own_name_rated_range_and_cooling_size(tmp_path, capsys):
+    # a 1.0 l I3 (bore 71.9, stroke 82 mm): pi/4 0.0719^2 0.082 3 = 0.999 l
+    path = tmp_path / "i3.xlsx"
+    assert main(["generate", str(path), "--set", "BORE=0.0719", "--set", "STROKE=0.082", "--set", "NUM_CYL=3"]) == 0
+    out = capsys.readouterr().out
+    g = read_workbook(path)
+    v = resolve(g.parameters)
+    vd = math.pi / 4 * 0.0719 ** 2 * 0.082 * 3
+    assert v["V_SWEPT"] == pytest.approx(vd, rel=1e-12)
+    assert g.name == "1.0 l 3-cylinder (generated like viper)" and "VIPER" not in g.name
+    op = g.metadata["operating"]
+    # full load at the VIPER's BMEP (340 N m from 1.9988 l) and its mean piston speed (6500 rev/min, 83.1 mm)
+    assert op["max_torque_Nm"] == pytest.approx(340 * vd / 1.9988e-3, rel=1e-3)
+    assert op["max_speed_rpm"] == pytest.approx(6500 * 0.0831 / 0.082, abs=0.5)
+    # radiator and oil-cooler coolant flow scaled with the swept volume from the VIPER's 1200 W/K, 0.08 kg/s
+    ratio = vd / swept_volume(dimensions_with({})[0])
+    assert v["UA_radiator"] == pytest.approx(1200 * ratio) and v["m_coolant_cooler"] == pytest.approx(0.08 * ratio)
+    assert v["NUM_BEARINGS"] == 4 and "NUM_BEARINGS = 4 (NUM_CYL + 1" in out
+    assert v["M_METAL"] < 53.0  # lighter than the 2.0 l VIPER's 53.0 kg structure
+
+
+def test_generate_keeps_the_viper_when_nothing_changes():
+    g, notes = generate("viper")
+    v = resolve(g.parameters)
+    assert v["UA_radiator"] == pytest.approx(1200.0) and v["M_METAL"] == pytest.approx(53.0, abs=0.05)
+    assert g.metadata["operating"]["max_torque_Nm"] == pytest.approx(340.0, abs=0.1)
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--set", "BOREE=0.07"], r"--set: unknown dimension 'BOREE' \(did you mean BORE"),
+    (["--set", "BORE=71.9"], r"--set: BORE = 71.9 m: no engine dimension is 3 m or more; lengths are in m \(did you "
+                             r"mean 0.0719 m, 71.9 mm\?\)"),
+    (["--like", "cvh", "--cylinders", "multi"], r"--cylinders: the cvh circuit has one representative cylinder"),
+    (["--set", "VALVE_ANGLE=40"], r"VALVE_ANGLE = 40 rad: an included angle"),
+])
+def test_generate_names_what_is_wrong(tmp_path, capsys, args, message):
+    assert main(["generate", str(tmp_path / "x.xlsx"), *args]) == 2
+    import re
+    assert re.search(message, capsys.readouterr().err)
+    assert not (tmp_path / "x.xlsx").exists()
+
+
+def test_generate_refuses_a_malformed_assignment(tmp_path, capsys):
+    with pytest.raises(SystemExit):
+        main(["generate", str(tmp_path / "x.xlsx"), "--set", "BORE"])
+    assert "expected NAME=VALUE with a number in SI units" in capsys.readouterr().err
+
+
+def test_dimensions_with_rejects_unknown_names():
+    with pytest.raises(ThermographError, match="unknown dimension 'stroke_mm'"):
+        dimensions_with({"stroke_mm": 82.0})
