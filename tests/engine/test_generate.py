@@ -62,3 +62,23 @@ def test_generate_refuses_a_malformed_assignment(tmp_path, capsys):
 def test_dimensions_with_rejects_unknown_names():
     with pytest.raises(ThermographError, match="unknown dimension 'stroke_mm'"):
         dimensions_with({"stroke_mm": 82.0})
+
+
+def test_a_multi_cylinder_workbook_refuses_an_edited_cylinder_count(tmp_path, capsys):
+    # multi mode has one set of liner/piston/head elements per cylinder: NUM_CYL = 4 on a 3-cylinder layout
+    # would scale the shared masses and not the per-cylinder ones (an engine of no cylinder count)
+    import openpyxl
+    path = tmp_path / "i3m.xlsx"
+    assert main(["generate", str(path), "--cylinders", "multi", "--set", "NUM_CYL=3"]) == 0
+    g = read_workbook(path)
+    assert g.metadata["operating"]["structural"] == "NUM_CYL=3; NUM_BEARINGS=4"
+    assert {f"liner_mid_c{i}" for i in (1, 2, 3)} <= set(g.nodes)
+    wb = openpyxl.load_workbook(path)
+    ws = wb["Parameters"]
+    row = next(r for r in range(2, ws.max_row + 1) if ws.cell(r, 1).value == "NUM_CYL")
+    ws.cell(row, 2).value = 4
+    wb.save(path)
+    with pytest.raises(ThermographError) as err:
+        read_workbook(path)
+    assert err.value.location == f"Parameters!B{row}"
+    assert "NUM_CYL = 4, but the rows of this workbook were generated for NUM_CYL = 3" in err.value.message

@@ -451,4 +451,7 @@ def viper_engine(dims=None, cylinders: str = "single") -> EngineGraph:
     g.source("oil_heater", S("P_oil_heater"), "sump", "oil", "supplementary sump heater (oil-heating study)")
     g.metadata["operating"] = {"cycle": "anedc", "start": "cold", "ambient_degC": 25.0,
                                "hot_start": "fixed:2000:30", **RATED_RANGE}
+    if cylinders == "multi":  # the rows hold one set of elements per cylinder and bearing
+        d = dims or VIPER_DIMENSIONS
+        g.metadata["operating"]["structural"] = f"NUM_CYL={d.num_cyl}; NUM_BEARINGS={d.num_bearings}"
     return g

@@ -52,7 +52,9 @@ Design decisions
   parameter, sets ``graph.displacement``) are used by the reader; ``cycle``,
   ``start``, ``ambient_degC`` and ``hot_start`` (``fixed:RPM:NM``) are the
   command line's defaults; ``max_speed_rpm`` and ``max_torque_Nm`` (the rated
-  range) make ``run`` warn where a cycle leaves it. No other key is accepted.
+  range) make ``run`` warn where a cycle leaves it; ``structural`` (``NUM_CYL=4;
+  NUM_BEARINGS=5``) names parameters whose values the rows were generated for (a
+  multi-cylinder layout), so that editing one is an error. No other key is accepted.
 - Events: one sheet for switches (``type`` = switch: name, initial,
   description) and events (``type`` = event: name, condition, assign, direction).
 - Standard inputs (N, torque, T_amb) used by a formula are declared

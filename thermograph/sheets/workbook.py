@@ -178,7 +178,7 @@ class _Sheet:
 
 #: The keys of the Operating sheet (the command line's defaults and the engine's name and swept volume).
 OPERATING_KEYS = ("cycle", "start", "ambient_degC", "hot_start", "engine", "displacement", "max_speed_rpm",
-                  "max_torque_Nm")
+                  "max_torque_Nm", "structural")
 
 
 class _Reader:
@@ -465,6 +465,7 @@ class _Reader:
         except GraphError as exc:
             loc = self._locate(exc.location or "", exc.message)
             raise WorkbookError(exc.message, loc) from None
+        self._check_structural(op, g, {n: row for n, row in params})
 
         materials, mat_rows = {}, {}
         for row in rows("Materials"):
@@ -648,6 +649,31 @@ class _Reader:
             if len(parts) != 3 or parts[0] != "fixed" or not all(number(x) for x in parts[1:]):
                 self.problems.add(where("hot_start"), f"expected the hot-start point as fixed:RPM:NM (e.g. "
                                                       f"fixed:2000:30), found {op['hot_start']!r}")
+
+    def _check_structural(self, op: dict, g: EngineGraph, rows: dict):
+        """Operating ``structural``: parameters the rows were generated for (``NUM_CYL=4; NUM_BEARINGS=5``)."""
+        if "structural" not in op:
+            return
+        where = self.cells["operating structural"]
+        for item in str(op["structural"]).split(";"):
+            name, sep, text = item.partition("=")
+            name = name.strip()
+            try:
+                want = float(text)
+            except ValueError:
+                want = None
+            if not sep or want is None or name not in g.parameters:
+                self.problems.add(where, f"expected NAME=VALUE; ... naming parameters (e.g. NUM_CYL=4; "
+                                         f"NUM_BEARINGS=5), found {item.strip()!r}")
+                continue
+            have = float(self.param_symbols_values[sp.Symbol(name, real=True)])
+            if have != want:
+                self.problems.add(rows[name]["value"][1] if name in rows else where,
+                                  f"{name} = {have:g}, but the rows of this workbook were generated for {name} = "
+                                  f"{want:g} ({where}: one set of elements per cylinder or bearing); generate the "
+                                  f"engine again with it (thermograph generate PATH --cylinders multi --set "
+                                  f"{name}={have:g} ...)")
+        self.problems.raise_if_any()
 
     def _op_cell(self, sheets, key):
         for row in sheets["Operating"].rows:
