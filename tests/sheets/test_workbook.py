@@ -278,6 +278,25 @@ def test_template_reads_back_and_documents_itself(tmp_path):
     new_workbook(path, force=True)
 
 
+def test_a_capacity_on_a_stream_node_is_warned_about(tmp_path):
+    # a stream's balance is quasi-steady (no heat held): a mass typed there would change nothing when edited
+    from thermograph.sheets.template import new_workbook
+    path = new_workbook(tmp_path / "new.xlsx")
+    assert read_workbook(path).metadata["warnings"] == []  # the template itself reads cleanly
+    wb = openpyxl.load_workbook(path)
+    ws = wb["Nodes"]
+    head = [c.value for c in ws[1]]
+    row = next(r for r in range(2, ws.max_row + 1) if ws.cell(r, head.index("kind") + 1).value == "stream")
+    col = next(i for i, h in enumerate(head, start=1) if str(h).startswith("mass"))
+    ws.cell(row, col).value = 3.0
+    wb.save(path)
+    name = ws.cell(row, head.index("name") + 1).value
+    cell = f"Nodes!{openpyxl.utils.get_column_letter(col)}{row}"
+    assert read_workbook(path).metadata["warnings"] == [
+        f"{cell}: a stream node holds no heat (its balance is quasi-steady), so node {name}'s mass is not used; "
+        f"make it a fluid node to give it a heat capacity"]
+
+
 def test_cli_new(tmp_path, capsys):
     from thermograph.cli import main
     path = tmp_path / "cli.xlsx"

@@ -186,6 +186,7 @@ class _Reader:
         self.path = path
         self.problems = _Problems(path)
         self.cells: dict[str, str] = {}  # "node liner_mid" -> "Nodes!A3"
+        self.warnings: list[str] = []  # what reads but will not do what the cell suggests
 
     # ---------------------------------------------------------------- cells
     def text(self, row, col) -> str:
@@ -528,6 +529,11 @@ class _Reader:
                 else:
                     g.fluid(n, cap, cp, group, desc)
             elif kind in ("stream", "film"):
+                given = [c for c in ("capacity", "mass", "volume") if c in row and not _empty(row[c][0])]
+                if given:  # quasi-steady: a value there would change nothing when edited
+                    self.warnings.append(f"{row[given[0]][1]}: a {kind} node holds no heat (its balance is "
+                                         f"quasi-steady), so node {n}'s {given[0]} is not used; make it a fluid "
+                                         f"node to give it a heat capacity")
                 if cp is None:
                     P.add(row["name"][1], f"{kind} node {n} needs a cp [J/(kg K)] (cp cell or material)")
                     continue
@@ -620,7 +626,7 @@ class _Reader:
                 P.add(loc, msg)
             P.raise_if_any()
         g.metadata["cells"] = dict(self.cells)
-        g.metadata["warnings"] = _defined_name_problems(wb, params)
+        g.metadata["warnings"] = self.warnings + _defined_name_problems(wb, params)
         return g
 
     def _check_operating(self, op: dict):
