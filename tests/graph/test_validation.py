@@ -114,7 +114,8 @@ def test_value_checks_are_made_at_every_check_temperature():
     g = base()
     T = sp.Symbol("T_block", real=True)
     g.convection("warm_only", "block", "ambient", area=0.1, h=350.0 - T)
-    with pytest.raises(GraphError, match=r"link warm_only: h must be positive, found -25 "):
+    with pytest.raises(GraphError, match=r"link warm_only: h must be positive, found -25 at the nominal point \(inputs "
+                                         r"at their nominal values, every node at 375 K\)"):
         g.validate()
     # and a signal that depends on a temperature carries its value at each point into the checks
     g = base()

@@ -274,12 +274,12 @@ class _Checker:
             return
 
         def positive(label, expr, allow_zero=False):
-            for v in self._at(expr, pts):
+            for i, v in enumerate(self._at(expr, pts)):
                 if v is None:
-                    self.bad(f"{label} = {expr} does not evaluate to a finite real number at the nominal point")
+                    self.bad(f"{label} = {expr} does not evaluate to a finite real number {self._where(expr, i)}")
                     return
                 if v < 0 or (v == 0 and not allow_zero):
-                    self.bad(f"{label} must be positive, found {v:g} ({expr})")
+                    self.bad(f"{label} must be positive, found {v:g} {self._where(expr, i)} ({expr})")
                     return
 
         for n in g.nodes.values():
@@ -326,6 +326,13 @@ class _Checker:
                     break
         self._mass(pts)
         self._cp()
+
+    def _where(self, expr, i) -> str:
+        """Where a value check failed: the check temperature when the expression follows the nodes'."""
+        point = "at the nominal point (inputs at their nominal values"
+        if sp.sympify(expr).free_symbols & self.varying:
+            return f"{point}, every node at {_CHECK_TEMPERATURES[i]:g} K)"
+        return point + ")"
 
     def _in_bounds(self, label, expr, pts):
         """A set temperature [K] outside T_MIN-T_MAX fails every run at t = 0: say so before, with the likely slip."""
