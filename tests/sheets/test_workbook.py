@@ -297,6 +297,20 @@ def test_a_capacity_on_a_stream_node_is_warned_about(tmp_path):
         f"make it a fluid node to give it a heat capacity"]
 
 
+def test_an_if_on_a_temperature_is_warned_about(tmp_path):
+    # a thermostat written as IF(T_piston > 360, 50, 10) jumps at 360 K: the implicit stepper chatters there
+    g = _bore_graph()
+    T = sp.Symbol("T_piston", real=True)
+    g.convection("jumpy", "piston", "ambient", area=0.01, h=sp.Piecewise((50.0, T > 360), (10.0, True)))
+    path = write_workbook(g, tmp_path / "jumpy.xlsx")
+    (warning,) = read_workbook(path).metadata["warnings"]
+    assert warning.startswith("Links!A3: link jumpy, h switches with IF() on T_piston: the solver shrinks its steps")
+    # a ramp over a few K is smooth: no warning
+    g = _bore_graph()
+    g.convection("ramp", "piston", "ambient", area=0.01, h=10.0 + 40.0 * sp.Min(sp.Max((T - 355) / 10, 0), 1))
+    assert read_workbook(write_workbook(g, tmp_path / "ramp.xlsx")).metadata["warnings"] == []
+
+
 def test_cli_new(tmp_path, capsys):
     from thermograph.cli import main
     path = tmp_path / "cli.xlsx"

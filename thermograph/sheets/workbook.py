@@ -626,7 +626,8 @@ class _Reader:
                 P.add(loc, msg)
             P.raise_if_any()
         g.metadata["cells"] = dict(self.cells)
-        g.metadata["warnings"] = self.warnings + _defined_name_problems(wb, params)
+        g.metadata["warnings"] = self.warnings + _switching_on_temperature(g, self.cells) + \
+            _defined_name_problems(wb, params)
         return g
 
     def _check_operating(self, op: dict):
@@ -716,6 +717,26 @@ class _Reader:
                 self.problems.add(loc, f"expected a number after '{name}:', found {val.strip()!r}")
                 return None
         return out
+
+
+def _switching_on_temperature(g: EngineGraph, cells: dict) -> list[str]:
+    """Expressions that jump where a temperature crosses a value (an IF on T_coolant).
+
+    A jump in a derivative makes an implicit stepper shrink its steps at every crossing and chatter
+    about it (a thermostat as IF(T_coolant > T_open, UA, 2): 21000 steps for the aNEDC's 735)."""
+    temps = {n.T for n in g.nodes.values()}
+    out = []
+    for label, expr in g.expressions():
+        if not isinstance(expr, sp.Basic) or not expr.has(sp.Piecewise):
+            continue
+        conds = set().union(*(c.free_symbols for p in expr.atoms(sp.Piecewise) for _, c in p.args))
+        hot = sorted(s.name for s in conds & temps)
+        if hot:
+            item = label.split(",")[0]
+            out.append(f"{cells.get(item, item)}: {label} switches with IF() on {', '.join(hot)}: the solver shrinks "
+                       f"its steps at each crossing and may chatter; a ramp (MIN/MAX over a few K) or an Events row "
+                       f"and a switch change it smoothly or once")
+    return out
 
 
 def _defined_name_problems(wb, params) -> list[str]:
