@@ -46,6 +46,12 @@ def test_base_workbook_is_valid(tmp_path):
     assert set(g.nodes) == {"m1", "air"} and "T_amb" in g.inputs
 
 
+def test_a_choice_in_another_case_is_the_same_choice(tmp_path):
+    # Excel users write "Solid"; the kinds are lower case as the drop-downs give them
+    g = read_workbook(make(tmp_path, _set("Nodes", 1, 1, "Solid ")))
+    assert g.nodes["m1"].kind == "solid"
+
+
 def _set(sheet, r, c, v):
     def edit(s):
         rows = s[sheet]
@@ -125,6 +131,12 @@ CASES = [
      WorkbookError, r"^Friction!A2.*friction brg: its viscosity_node is air, but its FMEP reads T_m1"),
     ("node names differing in case", lambda s: s["Nodes"].append(["M1", "solid", 10]), WorkbookError,
      r"^Nodes!A4: node names 'M1' and 'm1' \(Nodes!A2\) differ only in case"),
+    ("unknown node in a split", lambda s: s["Sources"].__setitem__(1, ["s", 100, "m1: 0.5; m11: 0.5"]),
+     WorkbookError, r"^Sources!C2: unknown node 'm11' in 'm1: 0.5; m11: 0.5': every name before a ':' must be a row "
+                    r"of Nodes \(did you mean m1\?\)"),
+    ("boundary temperature in degC", _set("Nodes", 2, 3, 25), WorkbookError,
+     r"^Nodes!A3: node air: temperature 25 K lies outside the physical bounds of a run, 150-1500 K; temperatures "
+     r"are in K: did you mean 25 degC, 298.15 K\?"),
     ("built-in name FMEP_total", lambda s: s["Parameters"].append(["FMEP_total", 2]), WorkbookError,
      r"'FMEP_total' is a built-in name"),
 ]

@@ -260,6 +260,9 @@ class _Reader:
             return None
         s = str(int(v)) if isinstance(v, (int, float)) and float(v).is_integer() else str(v)
         if s not in values:
+            same = [x for x in values if x.lower() == s.strip().lower()]  # "Solid", "solid ": as a name would be
+            if same:
+                return same[0]
             self.problems.add(loc, f"expected one of {', '.join(values)}, found {v!r}")
             return None
         return s
@@ -289,7 +292,9 @@ class _Reader:
             node, _, frac = part.partition(":")
             node = node.strip()
             if node not in self.node_names:
-                self.problems.add(loc, f"unknown node {node!r} in {v!r}; expected 'node: fraction; ...'")
+                close = difflib.get_close_matches(node, sorted(self.node_names), n=2, cutoff=0.6)
+                self.problems.add(loc, f"unknown node {node!r} in {v!r}: every name before a ':' must be a row of "
+                                       f"Nodes" + (f" (did you mean {' or '.join(close)}?)" if close else ""))
                 return None
             if node in out:
                 self.problems.add(loc, f"node {node!r} appears twice in {v!r}")
