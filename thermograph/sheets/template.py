@@ -32,7 +32,8 @@ def example_graph() -> EngineGraph:
     P = g.parameter
     bore = P("BORE", 0.0875, "m", "cylinder bore", "example value")
     stroke = P("STROKE", 0.083, "m", "piston stroke", "example value")
-    P("V_d", 4 * sp.pi * bore ** 2 / 4 * stroke, "m^3", "swept volume of four cylinders", "formula")
+    cyl = P("NUM_CYL", 4, "", "number of cylinders", "example value")
+    P("V_d", sp.pi * bore ** 2 / 4 * stroke * cyl, "m^3", "swept volume of all cylinders", "formula")
     for name, value, unit, doc in (("oil_A", 6.9e-5, "Pa s", "Vogel A"), ("oil_B", 979.0, "K", "Vogel B"),
                                    ("oil_C", 158.15, "K", "Vogel C")):
         P(name, value, unit, doc, "example oil (Vogel equation, thesis Eq. 4.12)")
@@ -56,14 +57,15 @@ def example_graph() -> EngineGraph:
     g.friction("bearings", 0.004 * N * registry.call("vogel", T_blk, A, B, C) / registry.call(
         "vogel", 363.15, A, B, C), "crankshaft", "sump", viscosity_node="block", regime="hydrodynamic",
         description="viscosity ratio to the fully warm state")
-    g.switch("warm", 0.0, "1 once the block passed 80 degC")
+    g.switch("warm", 0.0, "1 once the block passed 80 degC (an example: formulas may read a switch, e.g. a "
+                          "thermostat that opens once)")
     g.event("warmed_up", T_blk - 353.15, {"warm": 1.0}, direction=1)
     g.signal("oil_flow", mdot, "kg/s")
     g.metadata.update(materials={"aluminium": {"density": 2700, "cp": 900, "k": 160,
                                                "description": "cast aluminium alloy"}},
                       node_materials={"block": "aluminium"}, oil="example 5W-30",
                       oil_parameters=["oil_A", "oil_B", "oil_C"],
-                      operating={"cycle": "anedc", "start": "cold"})
+                      operating={"cycle": "anedc", "start": "cold", "max_speed_rpm": 6500, "max_torque_Nm": 340})
     return g
 
 
