@@ -245,7 +245,7 @@ def cmd_equations(args) -> int:
 def cmd_compare(args) -> int:
     from thermograph.validate.commands import run_compare
     return run_compare(load_graph(args.workbook), args.measurements, args.out, args.cycle, args.start, args.quiet,
-                       source=args.workbook)
+                       source=args.workbook, ignore_unknown=args.ignore_unknown)
 
 
 def cmd_diagnose(args) -> int:
@@ -255,7 +255,8 @@ def cmd_diagnose(args) -> int:
     # --force overwrites an existing patched workbook (never the input: run_diagnose refuses that)
     return run_diagnose(load_graph(args.workbook), args.workbook, args.measurements, args.out, args.apply,
                         args.cycle, args.start, args.quiet, force=args.force,
-                        scheduler="serial" if args.serial else (args.scheduler or "local"), n_workers=args.workers)
+                        scheduler="serial" if args.serial else (args.scheduler or "local"), n_workers=args.workers,
+                        ignore_unknown=args.ignore_unknown)
 
 
 def cmd_new(args) -> int:
@@ -442,6 +443,8 @@ def build_parser() -> argparse.ArgumentParser:
         c.add_argument("--start", help="cold, hot or a start temperature in degC of every node; the test cell "
                                        "stays at the file's ambient (default: the file's start, else cold)")
         c.add_argument("--quiet", action="store_true", help="print nothing but errors")
+        c.add_argument("--ignore-unknown", action="store_true", help="drop the file's columns that are no signal "
+                       "of the model (a test bed's other channels) instead of refusing them")
         if name == "diagnose":
             c.add_argument("--apply", type=_positive_int, metavar="N", help="add ranked candidate N (1, 2, ...) to "
                            "a new workbook and re-run")

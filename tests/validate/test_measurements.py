@@ -55,11 +55,91 @@ def test_time_units_convert_and_a_late_start_is_refused(tmp_path):
     assert read_measurements(p, KNOWN).time[0] == 1.0
 
 
-def test_a_temperature_below_absolute_zero_is_refused(tmp_path):
-    p = write(tmp_path, "time_s,T:coolant\n0,20\n1,-999\n2,22\n")
-    with pytest.raises(MeasurementError, match=r"m\.csv line 3, column B: '-999' in column 'T:coolant' is at or "
-                                               r"below absolute zero \(-999 degC\); a missing-value code"):
+@pytest.mark.parametrize("text, message", [
+    # missing-value codes, open thermocouples, impossible fuel and speed: refused with the cell, not taken as data
+    ("time_s,T:coolant\n0,20\n1,-999\n2,22\n", r"m\.csv line 3, column B \(T:coolant\): '-999' in column "
+     r"'T:coolant' looks like a missing-value code"),
+    ("time_s,T:coolant,fuel\n0,20,1\n1,21,9999\n2,22,1\n", r"line 3, column C \(fuel\): '9999' .*missing-value code"),
+    ("time_s,T:coolant\n0,20\n1,1372\n2,22\n", r"line 3, column B \(T:coolant\): '1372' in column 'T:coolant' is "
+     r"1372 degC, outside any engine temperature \(-123.15 to 1226.85 degC\): an open thermocouple"),
+    ("time_s,T:coolant\n0,20\n1,-270\n2,22\n", r"line 3, column B \(T:coolant\): '-270' .* is -270 degC, outside"),
+    ("time_s,T:coolant,fuel\n0,20,1\n1,21,-0.5\n2,22,1\n", r"line 3, column C \(fuel\): '-0.5' .* negative fuel flow"),
+    ("time_s,N,T:coolant\n0,0,20\n1,-120,21\n2,0,22\n", r"line 3, column B \(N\): '-120' .* negative engine speed"),
+    # pre-trigger rows, a logger restart, milliseconds under a seconds header, kelvin under no unit
+    ("time_s,T:coolant\n-60,20\n-59,20\n0,21\n", r"line 2: the first sample is at -60 s: times count from the start "
+     r"of the test at 0 s; delete the rows before 0 s"),
+    ("time_s,T:coolant\n0,20\n1,21\n900,60\n0,20\n1,21\n", r"line 5: time restarts at 0 s after 900 s \(a logger "
+     r"restart\?\): the file holds two records; split it"),
+    ("time_s,T:coolant\n" + "".join(f"{1000 * i},{20 + i / 10}\n" for i in range(400)),
+     r"column A \(time_s\): samples every 1000 s over 111 h: milliseconds\? name the unit"),
+    ("time_s,T:coolant,T:sump\n0,293.1,293.2\n1,293.5,293.3\n", r"every temperature starts above 200 degC "
+     r"\(T:coolant, T:sump; lowest 293.1 degC\).*in kelvin\? name the unit, e\.g\. T:coolant \[K\]"),
+])
+def test_implausible_values_are_refused_with_the_cell(tmp_path, text, message):
+    with pytest.raises(MeasurementError, match=message):
+        read_measurements(write(tmp_path, text), KNOWN)
+
+
+def test_standstill_speed_noise_reads_as_zero(tmp_path):
+    m = read_measurements(write(tmp_path, "time_s,N,T:coolant\n0,-3.9,20\n1,2.1,21\n2,750,22\n"), KNOWN)
+    assert list(m.inputs["N"]) == [0.0, 2.1, 750.0]
+    assert m.notes == ["N: 1 samples from -3.9 to 0 rev/min (sensor noise at standstill) read as 0 rev/min"]
+
+
+def test_a_held_temperature_is_flagged_and_a_coarse_logger_is_not(tmp_path):
+    rng = np.random.default_rng(0)
+    t = np.arange(0.0, 900.0)
+    live = 20 + 60 * (1 - np.exp(-t / 300)) + rng.normal(0, 0.3, t.size)
+    stuck = live.copy()
+    stuck[400:] = stuck[400]  # the sensor freezes at 400 s
+    text = "time_s,T:coolant\n" + "".join(f"{a:g},{b:.4f}\n" for a, b in zip(t, stuck))
+    (note,) = read_measurements(write(tmp_path, text), KNOWN).notes
+    assert note.startswith(f"T:coolant reads '{stuck[400]:.4f}' exactly from 400 s to 899 s (499 s, 500 samples): "
+                           f"a stuck sensor")
+    # a logger rounding to 1 K holds a steady coolant for minutes: that is its resolution, not a fault
+    text = "time_s,T:coolant\n" + "".join(f"{a:g},{round(b):d}\n" for a, b in zip(t, np.minimum(live, 70)))
+    assert read_measurements(write(tmp_path, text), KNOWN).notes == []
+
+
+def test_test_bed_exports_read_as_their_comma_separated_twin(tmp_path):
+    base = read_measurements(write(tmp_path, "time_s,N,T:coolant\n0,750.5,20.25\n1,800,21.5\n"), KNOWN)
+    variants = {
+        "semicolon, decimal comma": ("time_s;N;T:coolant\n0;750,5;20,25\n1;800;21,5\n", "utf-8"),
+        "tab-separated": ("time_s\tN\tT:coolant\n0\t750.5\t20.25\n1\t800\t21.5\n", "utf-8"),
+        "Windows-1252 degree sign": ("time_s,N,T:coolant [\u00b0C]\n0,750.5,20.25\n1,800,21.5\n", "cp1252"),
+        "a row of units": ("time_s,N,T:coolant\ns,rpm,degF\n0,750.5,68.45\n1,800,70.7\n", "utf-8"),
+        "clock times": ("time,N,T:coolant\n09:12:05,750.5,20.25\n09:12:06,800,21.5\n", "utf-8"),
+        "rad/s and the case of a name": ("time_s,N [rad/s],T:Coolant\n0,78.5921762,20.25\n1,83.7758041,21.5\n", "utf-8"),
+    }
+    for label, (text, encoding) in variants.items():
+        p = tmp_path / "v.csv"
+        p.write_bytes(text.encode(encoding))
+        m = read_measurements(p, KNOWN)
+        np.testing.assert_allclose(m.time, base.time, err_msg=label)
+        np.testing.assert_allclose(m.inputs["N"], base.inputs["N"], rtol=1e-6, err_msg=label)
+        np.testing.assert_allclose(m.signals["T:coolant"], base.signals["T:coolant"], atol=1e-9, err_msg=label)
+
+
+def test_other_channels_are_dropped_only_when_asked(tmp_path):
+    p = write(tmp_path, "time_s,T:coolant,lambda,p_boost [bar]\n0,20,1.0,1.1\n1,21,1.0,1.2\n")
+    with pytest.raises(MeasurementError, match=r"unknown signal 'lambda'.*--ignore-unknown"):
         read_measurements(p, KNOWN)
+    m = read_measurements(p, KNOWN, ignore_unknown=True)
+    assert list(m.signals) == ["T:coolant"] and len(m.notes) == 2 and "lambda): not a signal" in m.notes[0]
+
+
+def test_an_empty_channel_is_dropped_with_a_note(tmp_path):
+    m = read_measurements(write(tmp_path, "time_s,T:coolant,T:sump\n0,20,\n1,21,\n"), KNOWN)
+    assert list(m.signals) == ["T:coolant"] and m.notes[0].endswith("column C (T:sump) has no values: ignored")
+
+
+def test_unlikely_units_without_a_unit_in_the_header_are_doubted(tmp_path):
+    rows = "".join(f"{i},{209.4},30,68,{20 + i}\n" for i in range(20))
+    m = read_measurements(write(tmp_path, "time_s,N,torque,T_amb,T:coolant\n" + rows), KNOWN)
+    assert m.notes == ["T_amb starts at 68 degC, a test cell hotter than any climate chamber: in degF? name the "
+                       "unit, e.g. T_amb [degF]",
+                       "N runs at 209.4 rev/min (median while loaded), below any idle: in rad/s? name the unit, "
+                       "e.g. N [rad/s]"]
 
 
 def test_canonical_names():
@@ -98,11 +178,10 @@ def test_time_must_increase(tmp_path):
 
 @pytest.mark.parametrize("text, pattern", [
     ("t_x,T:coolant\n0,1\n1,2\n", "no time column"),
-    ("time_s;T:coolant\n0;1\n1;2\n", "semicolon"),
-    ("time_s,T:coolant [degF]\n0,1\n1,2\n", "unknown unit 'degF'"),
+    ("time_s,T:coolant [degR]\n0,1\n1,2\n", "unknown unit 'degR'"),
     ("time_s,FMEP:total [K]\n0,1\n1,2\n", "temperature unit but FMEP:total is a pressure"),
     ("time_s,N,torque\n0,1,2\n1,2,3\n", "no measured signals"),
-    ("time_s,T:coolant\n0,\n1,\n", "has no values"),
+    ("time_s,T:coolant\n0,\n1,\n", "no measured signals"),  # the empty channel dropped, nothing left
     ("time_s,T:coolant,T_coolant\n0,1,1\n1,2,2\n", "are both the signal T:coolant"),
     ("time_s,T:coolant\n0,1\n", "at least 2 data rows"),
     ("# only a comment\n", "no header row"),

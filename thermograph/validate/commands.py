@@ -30,7 +30,8 @@ def _table(doc_errors: dict) -> str:
     return "\n".join(lines)
 
 
-def run_compare(graph, measurements, out, cycle=None, start=None, quiet=False, source=None) -> int:
+def run_compare(graph, measurements, out, cycle=None, start=None, quiet=False, source=None,
+                ignore_unknown=False) -> int:
     """``thermograph compare``: run the model on the measured test; write comparison.json and comparison.html.
 
     ``source`` is the workbook's path (with the measurement and cycle files, never overwritten by an output)."""
@@ -38,14 +39,14 @@ def run_compare(graph, measurements, out, cycle=None, start=None, quiet=False, s
     refuse_overwriting_inputs(out, ("comparison.json", "comparison.html", "timeseries.csv"),
                               [source, measurements, cycle])
     model = compile_graph(graph)
-    meas = read_measurements(measurements, known_signals(model))
+    meas = read_measurements(measurements, known_signals(model), ignore_unknown=ignore_unknown)
     cmp = compare(model, meas, cycle=cycle, start=start)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     doc = comparison_document(cmp)
     r = doc["run"]
     _say(quiet, f"the model ran on {r['inputs']} from a {r['start']} start, test cell at {r['ambient_degC']:g} degC")
-    doc["warnings"] = _measured_beyond_rated(graph, meas) + doc["warnings"]
+    doc["warnings"] = meas.notes + _measured_beyond_rated(graph, meas) + doc["warnings"]
     for w in doc["warnings"]:
         print(f"thermograph: warning: {w}", file=sys.stderr)
     write_json(out / "comparison.json", doc)
@@ -82,7 +83,7 @@ def _patched_path(source: str, out: Path, n: int, force: bool = False) -> Path:
 
 
 def run_diagnose(graph, source: str, measurements, out, apply=None, cycle=None, start=None, quiet=False,
-                 force=False, scheduler=None, n_workers=2) -> int:
+                 force=False, scheduler=None, n_workers=2, ignore_unknown=False) -> int:
     """``thermograph diagnose``: compare, localise, discover; with ``apply`` add candidate N and re-run.
 
     ``force`` lets ``--apply`` replace an earlier patched workbook in ``out`` (never the input);
@@ -98,7 +99,7 @@ def run_diagnose(graph, source: str, measurements, out, apply=None, cycle=None, 
     path = _patched_path(source, out, apply, force) if apply is not None else None
     # the engine with every candidate effect at null: the diagnosis compiles the same graph (a cache hit then)
     model = compile_graph(combined(graph)[0])
-    meas = read_measurements(measurements, known_signals(model))
+    meas = read_measurements(measurements, known_signals(model), ignore_unknown=ignore_unknown)
     where = {None: "", "serial": "", "local": f" on a local Dask cluster of {n_workers} workers"}.get(
         scheduler, f" on the Dask cluster at {scheduler}")
     _say(quiet, f"diagnosing {graph.name} against {meas.source} ({', '.join(meas.signals)}){where} ...")
@@ -111,7 +112,7 @@ def run_diagnose(graph, source: str, measurements, out, apply=None, cycle=None, 
         applied = apply_candidate(d, apply, path)
         after_cmp = applied.comparison
     doc = diagnosis_document(d, applied)
-    doc["warnings"] = _measured_beyond_rated(graph, meas) + doc["warnings"]
+    doc["warnings"] = meas.notes + _measured_beyond_rated(graph, meas) + doc["warnings"]
     if applied is not None:
         doc["applied"]["prediction_misses"] = prediction_misses(doc, d, apply)
     write_json(out / "diagnosis.json", doc)

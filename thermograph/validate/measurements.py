@@ -12,6 +12,16 @@ converted. Comment lines ``# cycle: anedc``, ``# start: cold|hot|DEGC``,
 ``# ambient_degC: 25`` and ``# phases: LABEL START END; ...`` say how the test was run
 when the file does not carry the inputs itself.
 
+Test-bed exports are read as they come: semicolon-separated with decimal commas
+(a German or French Excel), tab-separated, Windows-1252 text, a second header row
+of units, clock times (``09:12:05``, counted from the first row), ``time_ms``.
+What no engine signal reads is refused with its line and column (missing-value
+codes such as -999, temperatures outside 150-1500 K, negative fuel flow or speed,
+times before 0 s, a logger restart, milliseconds under a seconds header, kelvin
+under no unit), and what is only doubtful becomes a note (``Measurements.notes``:
+a temperature held exactly for 5 minutes, speed noise at standstill read as 0, a
+hot test cell that may be degF, a speed that may be rad/s, dropped columns).
+
 Inside, every value is in the unit of the model's observable of the same name:
 temperatures ``T:*`` and ``T_amb`` in K, other signals as the engine declares them.
 """
@@ -34,6 +44,8 @@ from thermograph.sheets.workbook import check_archive
 
 KELVIN = 273.15
 TIME_NAMES = ("time_s", "time", "t", "t_s", "time_sec", "seconds")
+#: Time columns named with their unit, and that unit.
+TIME_WITH_UNIT = {"time_ms": "ms", "t_ms": "ms", "time_min": "min", "time_h": "h"}
 INPUT_NAMES = ("N", "torque", "T_amb")
 
 #: Outside (test-bed) names -> canonical thermograph names; keys are compared in lower case.
@@ -51,6 +63,7 @@ VARIABLE_MAP = {
     "fmep": "FMEP:total", "fmep_total": "FMEP:total", "friction_mep": "FMEP:total",
     "fuel": "fuel", "fuel_flow": "fuel", "fuel_g_s": "fuel", "fuel_rate": "fuel", "mdot_fuel": "fuel",
     "exhaust_temp": "T_exhaust", "t_exh": "T_exhaust", "t_exhaust": "T_exhaust",
+    "speed": "N", "oil_gallery_temp": "T:main_gallery",
 }
 #: Where a canonical name has engine-specific spellings, the alternatives tried in order.
 ALTERNATIVES = {"T:main_gallery": ("T:main_gallery", "T:gallery"), "T:sump": ("T:sump", "T:oil_sump"),
@@ -59,18 +72,28 @@ ALTERNATIVES = {"T:main_gallery": ("T:main_gallery", "T:gallery"), "T:sump": ("T
 # unit -> (kind, factor, offset): internal = value * factor + offset
 _UNITS = {
     "degc": ("temperature", 1.0, KELVIN), "c": ("temperature", 1.0, KELVIN), "k": ("temperature", 1.0, 0.0),
+    "celsius": ("temperature", 1.0, KELVIN), "\u2103": ("temperature", 1.0, KELVIN),
+    "degf": ("temperature", 5.0 / 9.0, KELVIN - 160.0 / 9.0), "f": ("temperature", 5.0 / 9.0, KELVIN - 160.0 / 9.0),
     "kpa": ("pressure", 1.0, 0.0), "bar": ("pressure", 100.0, 0.0), "pa": ("pressure", 1e-3, 0.0),
     "mpa": ("pressure", 1e3, 0.0),
     "g/s": ("massflow", 1.0, 0.0), "gps": ("massflow", 1.0, 0.0), "g_s": ("massflow", 1.0, 0.0),
     "kg/h": ("massflow", 1000.0 / 3600.0, 0.0), "kg_h": ("massflow", 1000.0 / 3600.0, 0.0),
     "kgh": ("massflow", 1000.0 / 3600.0, 0.0), "kg/s": ("massflow", 1000.0, 0.0), "mg/s": ("massflow", 1e-3, 0.0),
-    "rpm": ("speed", 1.0, 0.0), "rev/min": ("speed", 1.0, 0.0), "nm": ("torque", 1.0, 0.0),
+    "rpm": ("speed", 1.0, 0.0), "rev/min": ("speed", 1.0, 0.0), "1/min": ("speed", 1.0, 0.0),
+    "min-1": ("speed", 1.0, 0.0), "min^-1": ("speed", 1.0, 0.0), "rad/s": ("speed", 60.0 / (2.0 * math.pi), 0.0),
+    "nm": ("torque", 1.0, 0.0),
     "n m": ("torque", 1.0, 0.0), "n.m": ("torque", 1.0, 0.0), "s": ("time", 1.0, 0.0),
 }
 _SUFFIX_UNITS = {"_degc": "degC", "_k": "K", "_kpa": "kPa", "_bar": "bar", "_g_s": "g/s", "_gps": "g/s",
                  "_kg_h": "kg/h", "_kgh": "kg/h", "_rpm": "rpm", "_nm": "N m"}
 _META = re.compile(r"^(cycle|start|ambient_degc|phases|name)\s*:\s*(.*)$", re.IGNORECASE)
-_MISSING = {"", "nan", "na", "n/a", "-", "null", "none", "#n/a"}
+_MISSING = {"", "nan", "na", "n/a", "-", "--", "---", "null", "none", "#n/a", "#nv", "#div/0!", "#value!", "#num!"}
+#: Exact values loggers write for "no value"; no engine signal takes them.
+SENTINELS = (-99999.0, -9999.0, -999.0, 9999.0, 99999.0)
+#: Measured engine speeds above this below zero are sensor noise at standstill, read as 0 [rev/min].
+SPEED_NOISE_RPM = 50.0
+#: A channel that holds one value exactly for this long is flagged (a stuck sensor or a held value) [s].
+STUCK_S = 300.0
 
 
 def _kind(name: str) -> str:
@@ -112,6 +135,9 @@ class Measurements:
         Canonical name -> the header as written (for messages).
     source
         The file read (or a label for generated data).
+    notes
+        What the reader did or doubts and the user should know (columns ignored, speeds
+        clamped, a channel that holds one value): compare and diagnose print them as warnings.
     """
 
     time: np.ndarray
@@ -120,6 +146,7 @@ class Measurements:
     meta: dict = field(default_factory=dict)
     headers: dict[str, str] = field(default_factory=dict)
     source: str = ""
+    notes: list[str] = field(default_factory=list)
 
     @property
     def t_end(self) -> float:
@@ -171,13 +198,19 @@ def _split_unit(header: str) -> tuple[str, str | None]:
 
 def _spellings(base: str) -> list[str]:
     out = [base]
-    low = base.lower()
+    tidy = re.sub(r"\s*:\s*", ":", base.strip())  # "T: sump" -> "T:sump"
+    tidy = re.sub(r"\s+", "_", tidy)               # "Engine Speed" -> "Engine_Speed"
+    if tidy != base:
+        out.append(tidy)
+    low = tidy.lower()
     if low in VARIABLE_MAP:
         out.append(VARIABLE_MAP[low])
-    if base.startswith("T_") and base != "T_amb":
-        out.append("T:" + base[2:])
+    if tidy.startswith("T_") and tidy != "T_amb":
+        out.append("T:" + tidy[2:])
     if low.startswith("fmep_"):
-        out.append("FMEP:" + base[5:])
+        out.append("FMEP:" + tidy[5:])
+    if low.startswith("fmep:"):
+        out.append("FMEP:" + tidy[5:])
     expanded = []
     for c in out:
         expanded += [x for x in ALTERNATIVES.get(c, (c,)) if x not in expanded]
@@ -204,6 +237,12 @@ def canonical(header: str, known=None) -> tuple[str | None, str | None]:
         for c in _spellings(base):
             if (c in known) if known is not None else _plausible(c):
                 return c, unit
+    if known is not None:  # T:Coolant: node names are one name in any case (the workbook refuses twins)
+        folded = {k.lower(): k for k in known}
+        for base, unit in tries:
+            for c in _spellings(base):
+                if c.lower() in folded:
+                    return folded[c.lower()], unit
     if known is None:
         return _spellings(split[0])[-1], split[1]
     return None, split[1]
@@ -225,7 +264,7 @@ def _converter(name: str, unit: str | None, where: str):
     unit = unit or _default_unit(name)
     if not unit or kind == "other":
         return lambda x: x
-    key = unit.strip().lower().replace("°", "deg").replace("degrees c", "degc")
+    key = unit.strip().lower().replace("°", "deg").replace("degrees ", "deg").replace("deg ", "deg")
     if key not in _UNITS:
         raise MeasurementError(f"unknown unit {unit!r} for {name}; known units: "
                                f"{', '.join(sorted({k for k, v in _UNITS.items() if v[0] == kind}))}", where)
@@ -247,18 +286,43 @@ def _col_letter(i: int) -> str:
 
 
 # ----------------------------------------------------------------------------------------- reading
-def _rows_csv(path: Path):
+def _rows_csv(path: Path, notes: list | None = None):
+    """Lines of a CSV as (line number, comment or None, cells or None).
+
+    Comma-separated by default; a header with semicolons and no commas is read as a semicolon-separated file
+    with decimal commas (a German or French Excel export), one with tabs and no commas as tab-separated. A file
+    that is not UTF-8 is read as Windows-1252 (a degree sign in a header from an older logger), with a note."""
     try:
-        text = path.read_text(encoding="utf-8-sig")
+        raw = path.read_bytes()
     except OSError as exc:
         raise MeasurementError(f"cannot read the measurement file: {exc.strerror or exc}", str(path)) from None
+    try:
+        text = raw.decode("utf-8-sig")
     except UnicodeDecodeError:
-        raise MeasurementError("the file is not UTF-8 text; save it as CSV (UTF-8)", str(path)) from None
-    for lineno, raw in enumerate(text.splitlines(), start=1):
-        if raw.strip().startswith("#"):
-            yield lineno, raw.strip(), None
-        elif raw.strip():
-            yield lineno, None, [c.strip() for c in next(csv.reader([raw]))]
+        try:
+            text = raw.decode("cp1252")
+        except UnicodeDecodeError:
+            raise MeasurementError("the file is neither UTF-8 nor Windows-1252 text; save it as CSV (UTF-8)",
+                                   str(path)) from None
+        if notes is not None:
+            notes.append(f"{path} is not UTF-8: read as Windows-1252 text")
+    delimiter, decimal_comma = ",", False
+    for raw_line in text.splitlines():
+        line = raw_line.strip()
+        if line and not line.startswith("#"):
+            if "," not in line and ";" in line:
+                delimiter, decimal_comma = ";", True
+            elif "," not in line and "\t" in line:
+                delimiter = "\t"
+            break
+    for lineno, line in enumerate(text.splitlines(), start=1):
+        if line.strip().startswith("#"):
+            yield lineno, line.strip(), None
+        elif line.strip():
+            cells = [c.strip() for c in next(csv.reader([line], delimiter=delimiter))]
+            if decimal_comma:  # 1,5 -> 1.5; a thousands point before it (1.998,1) is not guessed at
+                cells = [c.replace(",", ".") if re.fullmatch(r"-?\d*,\d+([eE][-+]?\d+)?", c) else c for c in cells]
+            yield lineno, None, cells
 
 
 def _open_xlsx(path: Path):
@@ -289,7 +353,7 @@ def _open_xlsx(path: Path):
     return ws.title, rows()
 
 
-def read_measurements(path, known=None) -> Measurements:
+def read_measurements(path, known=None, ignore_unknown: bool = False) -> Measurements:
     """Read a measurement file (CSV or xlsx).
 
     Parameters
@@ -299,13 +363,19 @@ def read_measurements(path, known=None) -> Measurements:
     known
         Optional collection of signal names the model offers (observables and
         inputs): with it every column must resolve to one of them.
+    ignore_unknown
+        Drop columns that are no signal of the model (a test bed's other channels), with a note,
+        instead of refusing them.
 
     Raises
     ------
     MeasurementError
         Naming the file, line and column: no time column, unknown signal names
         (with close suggestions), non-numeric cells, unknown units, repeated or
-        decreasing times, a signal that is never measured.
+        decreasing times, times before 0 s, a signal that is never measured,
+        missing-value codes (-999, 9999 ...), temperatures outside 150-1500 K,
+        negative fuel flow or speed, temperatures or times in another unit than
+        the header says (kelvin under degC, milliseconds under seconds).
     """
     path = Path(path)
     if not path.exists():
@@ -316,7 +386,9 @@ def read_measurements(path, known=None) -> Measurements:
         sheet, rows = _open_xlsx(path)
         where = f"{path} (sheet {sheet!r})"
     else:
-        rows = _rows_csv(path)
+        rows = None
+    notes: list[str] = []
+    rows = rows if rows is not None else _rows_csv(path, notes)
     meta: dict = {}
     header = None
     header_line = 0
@@ -340,6 +412,17 @@ def read_measurements(path, known=None) -> Measurements:
     if header is None:
         raise MeasurementError("no header row: the first non-comment line must name the columns, "
                                "e.g. time_s,T:coolant,T:sump", where)
+    if data_rows and _is_unit_row(data_rows[0][1]):  # a second header row of units, as loggers write
+        unit_line, units = data_rows.pop(0)
+        units = list(units) + [""] * len(header)
+        for i, h in enumerate(header):
+            u = str(units[i]).strip().strip("[]()").strip()
+            if h and u and u != "-" and _split_unit(h)[1] is None:
+                header[i] = f"{h} [{u}]"
+        notes.append(f"{where} line {unit_line}: read as the columns' units")
+    for i, h in enumerate(header):  # time_ms: the unit in the name
+        if h.lower() in TIME_WITH_UNIT:
+            header[i] = f"time [{TIME_WITH_UNIT[h.lower()]}]"
     tcol = [i for i, h in enumerate(header) if h.lower() in TIME_NAMES or _split_unit(h)[0].lower() in TIME_NAMES]
     if not tcol:
         raise MeasurementError(f"no time column: name one of {', '.join(TIME_NAMES)} [s]; found "
@@ -352,10 +435,14 @@ def read_measurements(path, known=None) -> Measurements:
             continue
         name, unit = canonical(h, known)
         cell = f"{where} line {header_line}, column {_col_letter(i)} ({h})"
+        if name is None and ignore_unknown:
+            notes.append(f"{cell}: not a signal of the model, ignored")
+            continue
         if name is None:
             close = suggest(h, known)
             problems.append(f"{cell}: unknown signal {h!r}" + (f"; did you mean {', '.join(close)}?" if close else
-                            "; signals are T:<node> (degC), FMEP:<term or group> (kPa), fuel (g/s), N, torque"))
+                            "; signals are T:<node> (degC), FMEP:<term or group> (kPa), fuel (g/s), N, torque")
+                            + " (--ignore-unknown drops the columns that are no signal of the model)")
             continue
         if name in names.values():
             other = [header[j] for j, n in names.items() if n == name][0]
@@ -370,18 +457,28 @@ def read_measurements(path, known=None) -> Measurements:
         raise MeasurementError(f"needs at least 2 data rows, found {len(data_rows)}", where)
     t = np.empty(len(data_rows))
     vals = {i: np.full(len(data_rows), np.nan) for i in names}
+    clock = bool(data_rows) and tcol < len(data_rows[0][1]) and _CLOCK.match(str(data_rows[0][1][tcol]).strip())
     for r, (lineno, cells) in enumerate(data_rows):
         if len(cells) > len(header):
             raise MeasurementError(f"row has {len(cells)} fields but the header has {len(header)} (a decimal "
                                    f"comma? use '.' for decimals and ',' between columns)", f"{where} line {lineno}")
         cells = list(cells) + [""] * (len(header) - len(cells))
-        t[r] = _number(cells[tcol], f"{where} line {lineno}, column {_col_letter(tcol)} ({header[tcol]})",
-                       allow_missing=False)
+        at = f"{where} line {lineno}, column {_col_letter(tcol)} ({header[tcol]})"
+        t[r] = _clock_seconds(cells[tcol], at) if clock else _number(cells[tcol], at, allow_missing=False)
         for i in names:
             vals[i][r] = _number(cells[i], f"{where} line {lineno}, column {_col_letter(i)} ({header[i]})")
+    if clock:  # clock times: the test starts at the first row; a day passes where the clock goes back 12 h
+        t = t + 86400.0 * np.concatenate([[0], np.cumsum(np.diff(t) < -43200.0)])
+        notes.append(f"{header[tcol]}: clock times, counted from the first row ({data_rows[0][1][tcol]}) as 0 s")
+        t = t - t[0]
     t_unit = _split_unit(header[tcol])[1] if header[tcol].lower() not in TIME_NAMES else None
     t = t * time_factor(t_unit, f"{where} line {header_line}, column {_col_letter(tcol)} ({header[tcol]})",
                         header[tcol])
+    if t[0] < 0:  # pre-trigger logging: the rows before the test would be run as its start
+        raise MeasurementError(f"the first sample is at {t[0]:g} s: times count from the start of the test at 0 s; "
+                               f"delete the rows before 0 s (logged before the test began) or, if the test began "
+                               f"with the first row, add {-t[0]:g} s to the time column",
+                               f"{where} line {data_rows[0][0]}")
     if len(t) > 1 and t[0] > max(10.0, 2.0 * float(np.median(np.diff(t)))):
         # the model starts at 0 s; a late first sample would be compared with the wrong part of the run
         raise MeasurementError(f"the first sample is at {t[0]:g} s: the model runs from the start of the test at "
@@ -392,22 +489,31 @@ def read_measurements(path, known=None) -> Measurements:
                                f"{where} line {data_rows[0][0]}")
     for r in range(1, len(t)):
         if t[r] <= t[r - 1]:
+            at = f"{where} line {data_rows[r][0]}"
+            if t[r] < 0.5 * t[r - 1] and t[r] <= t[1] - t[0] + t[0] + 1.0:  # back to the start: a second record
+                raise MeasurementError(f"time restarts at {t[r]:g} s after {t[r - 1]:g} s (a logger restart?): the "
+                                       f"file holds two records; split it, or add {t[r - 1]:g} s to the second "
+                                       f"record's times if it continues the first (sorting would interleave them)", at)
             kind = "repeats" if t[r] == t[r - 1] else "is less than"
             raise MeasurementError(f"time {t[r]:g} s {kind} the previous row's {t[r - 1]:g} s: times must increase "
-                                   f"strictly (remove duplicates, sort the rows)", f"{where} line {data_rows[r][0]}")
+                                   f"strictly (remove duplicates, sort the rows)", at)
+    _check_time_unit(t, header[tcol], t_unit, f"{where}, column {_col_letter(tcol)} ({header[tcol]})")
     signals, inputs, headers = {}, {}, {}
     for i, name in names.items():
         v = convs[i](vals[i])
         headers[name] = header[i]
-        if not np.any(np.isfinite(v)):
-            raise MeasurementError(f"column {header[i]!r} has no values", f"{where}, column {_col_letter(i)}")
-        below = np.flatnonzero(v <= 0.0) if name.startswith("T:") or name == "T_amb" else ()
-        if len(below):  # kelvin inside: at or below absolute zero is a missing-value code or a unit slip
-            r = int(below[0])
-            raise MeasurementError(f"{cells_text(data_rows[r][1], i)} in column {header[i]!r} is at or below "
-                                   f"absolute zero ({v[r] - 273.15:g} degC); a missing-value code such as -999? "
-                                   f"leave the cell empty or NaN", f"{where} line {data_rows[r][0]}, column "
-                                                                   f"{_col_letter(i)}")
+        if not np.any(np.isfinite(v)):  # a channel the test did not log: dropped, as a gap of the whole test
+            notes.append(f"{where}, column {_col_letter(i)} ({header[i]}) has no values: ignored")
+            continue
+        v = _plausible_values(name, vals[i], v, header[i], lambda r: f"{where} line {data_rows[r][0]}, column "
+                                                                   f"{_col_letter(i)} ({header[i]})",
+                              lambda r: cells_text(data_rows[r][1], i), notes)
+        stuck = _held(t, v) if name.startswith("T:") else None
+        if stuck is not None:
+            a, b = stuck
+            notes.append(f"{header[i]} reads {cells_text(data_rows[a][1], i)} exactly from {t[a]:g} s to {t[b]:g} s "
+                         f"({t[b] - t[a]:g} s, {b - a + 1} samples): a stuck sensor or a held value? leave those "
+                         f"cells empty if so (a diagnosis would take the hold for physics)")
         if name in INPUT_NAMES:
             ok = np.isfinite(v)
             if ok.sum() < 2:
@@ -419,9 +525,141 @@ def read_measurements(path, known=None) -> Measurements:
     if not signals:
         raise MeasurementError("the file has no measured signals (only time and inputs); add columns such as "
                                "T:coolant, T:sump, FMEP:total", where)
+    _check_temperature_unit(signals, headers, where)
+    notes.extend(_unit_doubts(inputs, headers))
     if "T_amb" in inputs and "ambient_K" not in meta:
         meta["ambient_K"] = float(inputs["T_amb"][0])
-    return Measurements(t - 0.0, signals, inputs, meta, headers, where)
+    return Measurements(t - 0.0, signals, inputs, meta, headers, where, notes)
+
+
+def _plausible_values(name, raw, v, header, at, text, notes) -> np.ndarray:
+    """``v`` (converted) checked for what no engine signal reads: missing-value codes, temperatures outside the
+    run's 150-1500 K, negative fuel flow or speed; small negative speeds (noise at standstill) read as 0."""
+    codes = np.flatnonzero(np.isin(raw, SENTINELS))
+    if len(codes):
+        r = int(codes[0])
+        raise MeasurementError(f"{text(r)} in column {header!r} looks like a missing-value code; leave the cell "
+                               f"empty or NaN", at(r))
+    if name.startswith("T:") or name == "T_amb":
+        from thermograph.graph.validation import T_MAX, T_MIN
+        out = np.flatnonzero((v < T_MIN) | (v > T_MAX))
+        if len(out):
+            r = int(out[0])
+            raise MeasurementError(f"{text(r)} in column {header!r} is {v[r] - KELVIN:.6g} degC, outside any engine "
+                                   f"temperature ({T_MIN - KELVIN:g} to {T_MAX - KELVIN:g} degC): an open "
+                                   f"thermocouple, a missing-value code or a unit slip? leave the cell empty or NaN",
+                                   at(r))
+    elif name == "fuel":
+        out = np.flatnonzero(v < -0.05)  # a flow meter's zero drifts by a few mg/s at cut-off, not more
+        if len(out):
+            r = int(out[0])
+            raise MeasurementError(f"{text(r)} in column {header!r} is a negative fuel flow ({v[r]:g} g/s); leave "
+                                   f"the cell empty or NaN if it has no value", at(r))
+    elif name == "N":
+        out = np.flatnonzero(v < -SPEED_NOISE_RPM)
+        if len(out):
+            r = int(out[0])
+            raise MeasurementError(f"{text(r)} in column {header!r} is a negative engine speed ({v[r]:g} rev/min)",
+                                   at(r))
+        small = np.flatnonzero(v < 0)
+        if len(small):
+            notes.append(f"{header}: {len(small)} samples from {v[small].min():g} to 0 rev/min (sensor noise at "
+                         f"standstill) read as 0 rev/min")
+            v = np.where(v < 0, 0.0, v)
+    return v
+
+
+def _held(t, v, resolution: float = 0.05) -> tuple[int, int] | None:
+    """First and last sample of the longest stretch where ``v`` repeats one value exactly, if it lasts
+    :data:`STUCK_S` or more and 30 samples, on a channel that elsewhere moves in steps finer than ``resolution``
+    (a live sensor's noise changes its last digit; a logger rounding to 1 K holds a steady coolant for minutes);
+    else None."""
+    ok = np.flatnonzero(np.isfinite(v))
+    if ok.size < 30:
+        return None
+    x = v[ok]
+    steps = np.abs(np.diff(x))
+    if not np.any((steps > 0) & (steps < resolution)):
+        return None
+    starts = np.flatnonzero(np.r_[True, x[1:] != x[:-1]])
+    ends = np.r_[starts[1:] - 1, x.size - 1]
+    spans = t[ok][ends] - t[ok][starts]
+    k = int(np.argmax(spans))
+    if spans[k] >= STUCK_S and ends[k] - starts[k] + 1 >= 30:
+        return int(ok[starts[k]]), int(ok[ends[k]])
+    return None
+
+
+def _check_time_unit(t, header, unit, where) -> None:
+    """Milliseconds under a seconds header: a warm-up logged every 1000 "s" over 500 h."""
+    if unit is None and t.size > 2:
+        step = float(np.median(np.diff(t)))
+        if step >= 100.0 and t[-1] > 2.0e5:
+            raise MeasurementError(f"samples every {step:g} s over {t[-1] / 3600:.0f} h: milliseconds? name the "
+                                   f"unit in the header (time [ms]) or give seconds", where)
+
+
+def _check_temperature_unit(signals, headers, where) -> None:
+    """Kelvin under a degC header: every temperature channel starting above 200 degC is no engine's test."""
+    temps = [n for n in signals if n.startswith("T:")]
+    firsts = []
+    for n in temps:
+        y = signals[n][np.isfinite(signals[n])]
+        if y.size:
+            firsts.append(y[0])
+    unitless = all(_split_unit(headers[n])[1] is None for n in temps)
+    if temps and unitless and firsts and min(firsts) > KELVIN + 200.0:
+        raise MeasurementError(f"every temperature starts above 200 degC ({', '.join(temps)}; lowest "
+                               f"{min(firsts) - KELVIN:.4g} degC): read as degC, the header giving no unit; in "
+                               f"kelvin? name the unit, e.g. {temps[0]} [K]", where)
+
+
+_CLOCK = re.compile(r"^(\d{4}-\d{2}-\d{2}[ T])?\d{1,2}:\d{2}(:\d{2}(\.\d+)?)?$")
+
+
+def _clock_seconds(cell, where) -> float:
+    """Seconds of a clock time ``hh:mm[:ss[.f]]``, or of a date and time (``2024-05-03 09:12:05``)."""
+    text = str(cell).strip()
+    m = _CLOCK.match(text)
+    if not m:
+        raise MeasurementError(f"{text!r} is not a clock time like the first row's (hh:mm:ss)", where)
+    day = 0.0
+    if m.group(1):
+        import datetime as _dt
+        day = _dt.date.fromisoformat(m.group(1)[:10]).toordinal() * 86400.0
+        text = text[11:]
+    parts = [float(x) for x in text.split(":")]
+    return day + parts[0] * 3600.0 + parts[1] * 60.0 + (parts[2] if len(parts) > 2 else 0.0)
+
+
+def _is_unit_row(cells) -> bool:
+    """A row of units under the header (``s, rpm, N m, degC``): no cell a number, at least one a short word."""
+    words = [str(c).strip() for c in cells if str(c).strip()]
+    if not words:
+        return False
+    for w in words:
+        if isinstance(w, (int, float)) or w.lower() in _MISSING or _CLOCK.match(w):
+            return False
+        try:
+            float(w.replace(",", "."))
+            return False
+        except ValueError:
+            pass
+    return any(len(w.strip("[]()")) <= 10 for w in words)
+
+
+def _unit_doubts(inputs, headers) -> list[str]:
+    """Readable values in an unlikely unit, where the header gives none: degF as degC, rad/s as rev/min."""
+    out = []
+    if "T_amb" in inputs and _split_unit(headers["T_amb"])[1] is None and inputs["T_amb"][0] > KELVIN + 55.0:
+        out.append(f"{headers['T_amb']} starts at {inputs['T_amb'][0] - KELVIN:.4g} degC, a test cell hotter than "
+                   f"any climate chamber: in degF? name the unit, e.g. {headers['T_amb']} [degF]")
+    if "N" in inputs and "torque" in inputs and _split_unit(headers["N"])[1] is None:
+        running = inputs["N"][(inputs["N"] > 0) & (inputs["torque"] > 0)]
+        if running.size > 10 and float(np.median(running)) < 400.0:
+            out.append(f"{headers['N']} runs at {np.median(running):.4g} rev/min (median while loaded), below any "
+                       f"idle: in rad/s? name the unit, e.g. {headers['N']} [rad/s]")
+    return out
 
 
 def cells_text(cells, i) -> str:
