@@ -394,3 +394,13 @@ def test_arrays_are_read_only():
     c = fixed(1000, 10, 5)
     with pytest.raises(ValueError):
         c.columns["N"][0] = 5.0
+
+
+def test_torque_at_standstill_is_warned_about():
+    # N = 0 with 100 N m: a trace whose torque is shifted against its speed; the stops of the aNEDC carry none
+    from thermograph.engine.cycles import DriveCycle, beyond_rated, get_cycle
+    c = DriveCycle("slip", np.array([0.0, 10.0, 20.0, 30.0]),
+                   {"N": np.array([0.0, 0.0, 1500.0, 1500.0]), "torque": np.array([0.0, 100.0, 100.0, 50.0])})
+    (line,) = beyond_rated(c, 6500, 340)
+    assert line.startswith("the cycle asks for torque up to 100 N m at N = 0 for 10 s from t = 10 s: a stopped engine")
+    assert beyond_rated(get_cycle("anedc"), 6500, 340) == []

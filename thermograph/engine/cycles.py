@@ -1138,4 +1138,12 @@ def beyond_rated(cycle: DriveCycle, max_speed_rpm=None, max_torque_Nm=None,
             out.append(f"{subject} {col} up to {x.max():g} {unit}, beyond the engine's rated "
                        f"{float(limit):g} {unit} (Operating {what}), for {max(float(dt[over].sum()), 0.0):g} s "
                        f"from t = {t[over][0]:g} s: the correlations are extrapolated there")
+    if "N" in cycle and "torque" in cycle:  # a stopped engine turns nothing: the demand is a slip of the trace
+        N, M = (np.asarray(cycle.columns[c], dtype=float) for c in ("N", "torque"))
+        stopped = (N <= 0.0) & (M > 0.0)
+        if stopped.any():
+            out.append(f"{subject} torque up to {M[stopped].max():g} N m at N = 0 for "
+                       f"{max(float(dt[stopped].sum()), 0.0):g} s from t = {t[stopped][0]:g} s: a stopped engine "
+                       f"gives no torque (the torque column shifted against the speed, or a speed in another "
+                       f"unit?)")
     return out
