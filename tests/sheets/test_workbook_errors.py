@@ -46,6 +46,20 @@ def test_base_workbook_is_valid(tmp_path):
     assert set(g.nodes) == {"m1", "air"} and "T_amb" in g.inputs
 
 
+def test_a_cascade_names_the_typed_value_it_may_follow_from_first(tmp_path):
+    # a bore typed in mm into an m cell: every area and capacity built on it goes negative, the cause first
+    def edit(s):
+        s["Parameters"] += [["BORE", 87.5, "m"], ["A", "=0.1-BORE", "m^2"]]
+        s["Nodes"][1][2] = "=C_m*(0.1-BORE)"
+        s["Links"] += [[f"c{i}", "convection", "m1", "air", None, "=A", 10] for i in range(3)]
+    with pytest.raises(WorkbookError) as info:
+        read_workbook(make(tmp_path, edit))
+    lines = str(info.value).splitlines()
+    assert lines[0].endswith("problems in workbook bad.xlsx:")
+    assert lines[1] == ("  - Parameters!B4: BORE = 87.5 m: no engine has 3 m or more here; 0.0875 m for 87.5 mm? "
+                        "The problems below may follow from it")
+
+
 def test_a_choice_in_another_case_is_the_same_choice(tmp_path):
     # Excel users write "Solid"; the kinds are lower case as the drop-downs give them
     g = read_workbook(make(tmp_path, _set("Nodes", 1, 1, "Solid ")))

@@ -42,6 +42,8 @@ class _Problems:
         self.path = path
         self.items: list[tuple[str, str]] = []
         self.single: ExpressionError | None = None
+        #: Typed values that a cascade of problems may follow from, listed first when there are several.
+        self.suspects: list[tuple[str, str]] = []
 
     def add(self, location: str, message: str):
         self.items.append((location, message))
@@ -53,6 +55,9 @@ class _Problems:
     def raise_if_any(self):
         if not self.items:
             return
+        if len(self.items) > 2 and self.suspects:
+            self.items = self.suspects + self.items
+            self.suspects = []
         if len(self.items) == 1:
             if self.single is not None:
                 raise self.single
@@ -472,6 +477,10 @@ class _Reader:
             loc = self._locate(exc.location or "", exc.message)
             raise WorkbookError(exc.message, loc) from None
         self._check_structural(op, g, {n: row for n, row in params})
+        for n, row in params:
+            hint = _implausible_base(n, row, g)
+            if hint:
+                P.suspects.append((row["value"][1], hint))
 
         materials, mat_rows = {}, {}
         for row in rows("Materials"):
@@ -722,6 +731,21 @@ class _Reader:
                 self.problems.add(loc, f"expected a number after '{name}:', found {val.strip()!r}")
                 return None
         return out
+
+
+#: Typed SI values at or beyond these are no engine's (a length of 71.9 m is a bore in mm): unit -> (limit, slip).
+_IMPLAUSIBLE_SI = {"m": (3.0, 1e-3, "mm"), "m^2": (10.0, 1e-6, "mm^2"), "m^3": (0.1, 1e-6, "cm^3")}
+
+
+def _implausible_base(name: str, row, g: EngineGraph) -> str | None:
+    """A sentence for a number typed in a Parameters row that no engine has in its unit, else None."""
+    p = g.parameters.get(name)
+    rule = _IMPLAUSIBLE_SI.get((p.unit or "").strip()) if p is not None else None
+    if rule is None or not p.value.is_Number or float(p.value) < rule[0]:
+        return None
+    v, (limit, factor, slip) = float(p.value), rule
+    return (f"{name} = {v:g} {p.unit}: no engine has {limit:g} {p.unit} or more here; {v * factor:g} {p.unit} for "
+            f"{v:g} {slip}? The problems below may follow from it")
 
 
 def _switching_on_temperature(g: EngineGraph, cells: dict) -> list[str]:
