@@ -39,6 +39,7 @@ import numpy as np
 
 from thermograph.engine.cycles import split_header_unit, time_factor
 from thermograph.errors import MeasurementError
+from thermograph.graph.validation import T_MAX, T_MIN
 from thermograph.files import atomic_write_text
 from thermograph.sheets.workbook import check_archive
 
@@ -382,13 +383,12 @@ def read_measurements(path, known=None, ignore_unknown: bool = False) -> Measure
         raise MeasurementError("no such measurement file", str(path))
     xlsx = path.suffix.lower() in (".xlsx", ".xlsm")
     where = str(path)
+    notes: list[str] = []
     if xlsx:  # name the sheet read in every message (a Measurements sheet, else the first)
         sheet, rows = _open_xlsx(path)
         where = f"{path} (sheet {sheet!r})"
     else:
-        rows = None
-    notes: list[str] = []
-    rows = rows if rows is not None else _rows_csv(path, notes)
+        rows = _rows_csv(path, notes)
     meta: dict = {}
     header = None
     header_line = 0
@@ -490,14 +490,14 @@ def read_measurements(path, known=None, ignore_unknown: bool = False) -> Measure
     for r in range(1, len(t)):
         if t[r] <= t[r - 1]:
             at = f"{where} line {data_rows[r][0]}"
-            if t[r] < 0.5 * t[r - 1] and t[r] <= t[1] - t[0] + t[0] + 1.0:  # back to the start: a second record
+            if t[r] < 0.5 * t[r - 1] and t[r] <= t[1] + 1.0:  # back to the first times: a second record
                 raise MeasurementError(f"time restarts at {t[r]:g} s after {t[r - 1]:g} s (a logger restart?): the "
                                        f"file holds two records; split it, or add {t[r - 1]:g} s to the second "
                                        f"record's times if it continues the first (sorting would interleave them)", at)
             kind = "repeats" if t[r] == t[r - 1] else "is less than"
             raise MeasurementError(f"time {t[r]:g} s {kind} the previous row's {t[r - 1]:g} s: times must increase "
                                    f"strictly (remove duplicates, sort the rows)", at)
-    _check_time_unit(t, header[tcol], t_unit, f"{where}, column {_col_letter(tcol)} ({header[tcol]})")
+    _check_time_unit(t, t_unit, f"{where}, column {_col_letter(tcol)} ({header[tcol]})")
     signals, inputs, headers = {}, {}, {}
     for i, name in names.items():
         v = convs[i](vals[i])
@@ -541,7 +541,6 @@ def _plausible_values(name, raw, v, header, at, text, notes) -> np.ndarray:
         raise MeasurementError(f"{text(r)} in column {header!r} looks like a missing-value code; leave the cell "
                                f"empty or NaN", at(r))
     if name.startswith("T:") or name == "T_amb":
-        from thermograph.graph.validation import T_MAX, T_MIN
         out = np.flatnonzero((v < T_MIN) | (v > T_MAX))
         if len(out):
             r = int(out[0])
@@ -590,7 +589,7 @@ def _held(t, v, resolution: float = 0.05) -> tuple[int, int] | None:
     return None
 
 
-def _check_time_unit(t, header, unit, where) -> None:
+def _check_time_unit(t, unit, where) -> None:
     """Milliseconds under a seconds header: a warm-up logged every 1000 "s" over 500 h."""
     if unit is None and t.size > 2:
         step = float(np.median(np.diff(t)))
@@ -638,7 +637,7 @@ def _is_unit_row(cells) -> bool:
     if not words:
         return False
     for w in words:
-        if isinstance(w, (int, float)) or w.lower() in _MISSING or _CLOCK.match(w):
+        if w.lower() in _MISSING or _CLOCK.match(w):
             return False
         try:
             float(w.replace(",", "."))
