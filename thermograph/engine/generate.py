@@ -32,8 +32,14 @@ from thermograph.errors import GraphError, ThermographError
 LIKE = ("viper", "cvh")
 #: Parameters sized for the VIPER that scale with the swept volume.
 SCALED_WITH_DISPLACEMENT = ("UA_radiator", "m_coolant_cooler")
-_VIPER_BMEP_PA = 4 * math.pi * 340.0 / 1.9988e-3   # 340 N m full load from the VIPER's swept volume [Pa]
-_VIPER_PISTON_SPEED = 2 * 0.0831 * 6500.0 / 60     # mean piston speed at its 6500 rev/min limit [m/s]
+
+
+def viper_rating() -> tuple[float, float]:
+    """The VIPER's full-load BMEP [Pa] (4 pi T / V_d) and mean piston speed at its speed limit [m/s]
+    (2 STROKE N / 60), from its rated range (:data:`~thermograph.engine.viper.RATED_RANGE`)."""
+    from thermograph.engine.viper import RATED_RANGE
+    bmep = 4 * math.pi * RATED_RANGE["max_torque_Nm"] / swept_volume(VIPER_DIMENSIONS)
+    return bmep, 2 * VIPER_DIMENSIONS.stroke * RATED_RANGE["max_speed_rpm"] / 60
 
 
 def swept_volume(dims: EngineDimensions) -> float:
@@ -111,8 +117,9 @@ def generate(like: str = "viper", changes: dict[str, float] | None = None, *, na
         g = g.with_parameters(**sized)
         notes.append("sized with the swept volume (x" + f"{ratio:.3g}" + "): "
                      + ", ".join(f"{p} {v:.4g} {g.parameters[p].unit}" for p, v in sized.items()))
-    torque = max_torque_Nm if max_torque_Nm is not None else _VIPER_BMEP_PA * vd / (4 * math.pi)
-    speed = max_speed_rpm if max_speed_rpm is not None else _VIPER_PISTON_SPEED * 60 / (2 * dims.stroke)
+    bmep, piston_speed = viper_rating()
+    torque = max_torque_Nm if max_torque_Nm is not None else bmep * vd / (4 * math.pi)
+    speed = max_speed_rpm if max_speed_rpm is not None else piston_speed * 60 / (2 * dims.stroke)
     for what, v in (("--max-speed", speed), ("--max-torque", torque)):
         if not (math.isfinite(v) and v > 0):
             raise ThermographError(f"expected a positive number, found {v:g}", location=what)

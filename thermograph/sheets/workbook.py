@@ -478,7 +478,7 @@ class _Reader:
             raise WorkbookError(exc.message, loc) from None
         self._check_structural(op, g, {n: row for n, row in params})
         for n, row in params:
-            hint = _implausible_base(n, row, g)
+            hint = _implausible_base(n, g)
             if hint:
                 P.suspects.append((row["value"][1], hint))
 
@@ -737,7 +737,7 @@ class _Reader:
 _IMPLAUSIBLE_SI = {"m": (3.0, 1e-3, "mm"), "m^2": (10.0, 1e-6, "mm^2"), "m^3": (0.1, 1e-6, "cm^3")}
 
 
-def _implausible_base(name: str, row, g: EngineGraph) -> str | None:
+def _implausible_base(name: str, g: EngineGraph) -> str | None:
     """A sentence for a number typed in a Parameters row that no engine has in its unit, else None."""
     p = g.parameters.get(name)
     rule = _IMPLAUSIBLE_SI.get((p.unit or "").strip()) if p is not None else None
