@@ -59,6 +59,11 @@ def workbook(tmp_path, edit=None, name="engine.xlsx"):
             for cell in row:  # text cells stay text: openpyxl would otherwise store '=...' as a formula
                 if isinstance(cell.value, str) and not cell.value.startswith("="):
                     cell.data_type = "s"
+    if "Parameters" in wb.sheetnames:  # as a tidy workbook has them: one defined name per parameter row
+        from openpyxl.workbook.defined_name import DefinedName
+        for r, (n, *_) in enumerate(wb["Parameters"].iter_rows(min_row=2, values_only=True), start=2):
+            if isinstance(n, str) and n.isidentifier():
+                wb.defined_names[n] = DefinedName(n, attr_text=f"'Parameters'!$B${r}")
     path = tmp_path / name
     wb.save(path)
     return path

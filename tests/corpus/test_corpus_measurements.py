@@ -34,17 +34,13 @@ CASES = [
      r" line 4: time 1 s is less than the previous row's 2 s: times must increase strictly"),
     ("duplicate times", "m.csv", "time_s,T:coolant\n0,20\n1,21\n1,22\n",
      r" line 4: time 1 s repeats the previous row's 1 s"),
-    ("NaN-only column", "m.csv", "time_s,T:coolant,T:sump\n0,20,NaN\n1,21,\n2,22,nan\n",
-     r", column C: column 'T:sump' has no values"),
+    ("NaN-only column", "m.csv", "time_s,T:sump\n0,NaN\n1,\n2,nan\n",
+     r": the file has no measured signals"),  # the empty column is dropped (a note), and nothing is left
     ("unknown signal name", "m.csv", "time_s,T:coolnt\n0,1\n1,2\n",
      r" line 1, column B \(T:coolnt\): unknown signal 'T:coolnt'; did you mean T:coolant\?"),
-    ("semicolon delimiter", "m.csv", "time_s;T:coolant\n0;20,5\n1;21,5\n",
-     r" line 1: the header is a single column: the file looks semicolon- or tab-separated"),
-    ("tab delimiter", "m.csv", "time_s\tT:coolant\n0\t20\n1\t21\n", r" line 1: the header is a single column"),
-    ("UTF-16 encoding", "m.csv", "time_s,T:coolant\n0,20\n1,21\n".encode("utf-16"),
-     r": the file is not UTF-8 text; save it as CSV \(UTF-8\)"),
-    ("Latin-1 encoding", "m.csv", "time_s,T:coolant [°C]\n0,20\n1,21\n".encode("latin-1"),
-     r": the file is not UTF-8 text"),
+    ("semicolons and commas", "m.csv", "time_s;T:coolant\n0;20,5\n1;21,5,3\n",
+     r" line 3, column B \(T:\w+\): '21,5,3' is not a number"),
+    ("NUL bytes", "m.csv", b"time_s,T:coolant\n0,20\x00\x00\n1,21\n", r": the file is not text \(it holds NUL bytes\)"),
     ("empty file", "m.csv", "", r": no header row: the first non-comment line must name the columns"),
     ("only comments", "m.csv", "# cycle: anedc\n# start: cold\n", r": no header row"),
     ("header without data", "m.csv", "time_s,T:coolant\n", r": needs at least 2 data rows, found 0"),
@@ -59,7 +55,7 @@ CASES = [
     ("ragged row", "m.csv", "time_s,T:coolant\n0,20\n1,21,5\n", r" line 3: row has 3 fields"),
     ("non-numeric cell", "m.csv", "time_s,T:coolant\n0,20\n1,2o.5\n",
      r" line 3, column B \(T:coolant\): '2o.5' is not a number"),
-    ("binary junk", "m.csv", bytes(range(256)) * 4, r": the file is not UTF-8 text"),
+    ("binary junk", "m.csv", bytes(range(256)) * 4, r": the file is not text \(it holds NUL bytes\)"),
     ("corrupt xlsx", "m.xlsx", b"PK\x03\x04 not really a zip" * 8, r": not a readable \.xlsx workbook"),
     ("empty xlsx", "m.xlsx", b"", r": not a readable \.xlsx workbook"),
 ]
@@ -77,12 +73,20 @@ def test_bad_measurement_file(tmp_path, name, content, pattern):
     assert re.match(re.escape(str(path)) + pattern, str(info.value)), str(info.value)
 
 
+@pytest.mark.parametrize("encoding", ["utf-16", "utf-32", "latin-1", "cp1252"])
+def test_other_encodings_read_as_the_utf8_file(tmp_path, encoding):
+    # Excel's "Unicode text" (UTF-16 with a byte-order mark) and an older logger's Windows-1252 degree sign
+    text = "time_s,T:coolant [\u00b0C]\n0,20\n1,21\n"
+    m = read_measurements(_bytes(tmp_path, "m.csv", text.encode(encoding)), KNOWN)
+    assert list(m.signals["T:coolant"]) == [293.15, 294.15]
+
+
 def test_missing_measurement_file(tmp_path):
     with pytest.raises(MeasurementError, match=r"nothere.csv: no such measurement file"):
         read_measurements(tmp_path / "nothere.csv", KNOWN)
 
 
-@pytest.mark.parametrize("case", ["non-monotonic times", "semicolon delimiter", "UTF-16 encoding", "empty file"])
+@pytest.mark.parametrize("case", ["non-monotonic times", "semicolons and commas", "NUL bytes", "empty file"])
 def test_bad_measurement_file_through_the_cli(tmp_path, capsys, case):
     # against the small corpus engine (compiles in a blink), whose nodes are m1, m2, sump, gallery
     from corpus_builders import workbook

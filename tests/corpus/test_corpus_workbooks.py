@@ -82,7 +82,8 @@ CASES = [
                                                             r"header\), found 'warm'"),
     ("unit in a number cell", cell("Inputs", 2, 2, "298.15 K"), r"^Inputs!C2: expected a number \(units belong in "
                                                                 r"the header\), found '298.15 K'"),
-    ("unit in a formula cell", cell("Links", 3, 7, "0.05 m"), r"^Links!H3, character 6: .*after the number 0.05"),
+    ("unit in a formula cell", cell("Links", 3, 7, "0.05 m"), r"^Links!H3, character 6: a cell holds a number or a "
+                                                             r"formula without a unit .*: write 0.05"),
     ("value and unit swapped", cell("Parameters", 5, 1, "kg/s"), r"^Parameters!B5, character 1: .*kg/s"),
     ("text in a capacity cell", cell("Nodes", 4, 4, "ten thousand"), r"^Nodes!E4, character 5: .*ten thousand"),
     ("a name that is a number", cell("Nodes", 3, 0, 12), r"^Nodes!A3: 12 is not a valid name: expected a name, "

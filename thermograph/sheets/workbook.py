@@ -776,15 +776,13 @@ def _defined_name_problems(wb, params) -> list[str]:
     names were made leave each name on another row's value: Excel then shows other numbers than thermograph
     computes, silently. Returns one warning per such row, naming its cells."""
     names = {k.lower(): dn for k, dn in wb.defined_names.items()}
-    out = []
+    out, unnamed = [], []
     for n, row in params:
         cell = row["value"][1]  # "Parameters!B7"
         sheet, ref = cell.split("!")
         dn = names.get(n.lower())
         if dn is None:
-            absolute = "$" + re.sub(r"(\d+)", r"$\1", ref)  # B7 -> $B$7
-            out.append(f"{cell}: parameter {n} has no defined name: Excel gives #NAME? in formulas that use it; add "
-                       f"it in Excel's Name Manager ({n} = '{sheet}'!{absolute})")
+            unnamed.append((n, cell, sheet, ref))
             continue
         try:
             dest = [(ws, r.replace("$", "")) for ws, r in dn.destinations]
@@ -795,6 +793,16 @@ def _defined_name_problems(wb, params) -> list[str]:
             out.append(f"{cell}: the defined name {n} refers to {where}, not to this row's value: Excel computes the "
                        f"formulas that use {n} from there and thermograph from this row (rows sorted or moved after "
                        f"the names were made?); point the name at {cell} in Excel's Name Manager")
+    if len(unnamed) > 3:  # a workbook made without names: one line, and the way to make them all at once
+        first = ", ".join(u[0] for u in unnamed[:5]) + (" ..." if len(unnamed) > 5 else "")
+        out.insert(0, f"{unnamed[0][1]}: {len(unnamed)} parameter rows have no defined name ({first}): Excel gives "
+                      f"#NAME? in formulas that use them; select the name and value columns and use Formulas > "
+                      f"Create from Selection > Left column")
+    else:
+        for n, cell, sheet, ref in unnamed:
+            absolute = "$" + re.sub(r"(\d+)", r"$\1", ref)  # B7 -> $B$7
+            out.append(f"{cell}: parameter {n} has no defined name: Excel gives #NAME? in formulas that use it; add "
+                       f"it in Excel's Name Manager ({n} = '{sheet}'!{absolute})")
     return out
 
 

@@ -292,11 +292,22 @@ def _rows_csv(path: Path, notes: list | None = None):
 
     Comma-separated by default; a header with semicolons and no commas is read as a semicolon-separated file
     with decimal commas (a German or French Excel export), one with tabs and no commas as tab-separated. A file
-    that is not UTF-8 is read as Windows-1252 (a degree sign in a header from an older logger), with a note."""
+    that is not UTF-8 is read as UTF-16 or UTF-32 when it starts with their byte-order mark, else as Windows-1252 (a degree
+    sign in a header from an older logger), with a note."""
     try:
         raw = path.read_bytes()
     except OSError as exc:
         raise MeasurementError(f"cannot read the measurement file: {exc.strerror or exc}", str(path)) from None
+    wide = "utf-32" if raw[:4] in (b"\xff\xfe\x00\x00", b"\x00\x00\xfe\xff") else \
+        "utf-16" if raw[:2] in (b"\xff\xfe", b"\xfe\xff") else None  # a byte-order mark (Excel's "Unicode text")
+    if wide:
+        try:
+            raw = raw.decode(wide).encode("utf-8")
+        except UnicodeDecodeError:
+            raise MeasurementError(f"the file starts as {wide.upper()} text but is not; save it as CSV (UTF-8)",
+                                   str(path)) from None
+    elif b"\x00" in raw:
+        raise MeasurementError("the file is not text (it holds NUL bytes); save it as CSV (UTF-8)", str(path))
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError:
