@@ -139,17 +139,17 @@ def test_run_outputs_are_a_set_an_interrupted_run_keeps_the_previous_set(tmp_pat
 
 
 def test_ctrl_c_during_a_run(tmp_path):
-    # a subprocess and a real SIGINT: the corpus engine over a 100000 s fixed point integrates in a fraction of a
-    # second and then spends many seconds writing 100001 output rows; the signal comes when the progress bar
+    # a subprocess and a real SIGINT: the corpus engine over a 400000 s fixed point integrates in a fraction of a
+    # second and then spends many seconds writing 400001 output rows; the signal comes when the progress bar
     # reaches 100 %, i.e. while the outputs are being written (with 20001 rows, two test suites sharing the two
-    # cores once let the run finish writing before the signal arrived)
+    # cores once let the run finish writing before the signal arrived, and 100001 rows under a third job)
     engine = workbook(tmp_path)
     out = tmp_path / "out"
     out.mkdir()
     for name in ("timeseries.csv", "summary.json", "report.html", "audit.xlsx"):
         (out / name).write_bytes(OLD)
     proc = subprocess.Popen([sys.executable, "-m", "thermograph.cli", "run", str(engine), "--cycle",
-                             "fixed:1500:40:100000", "--start", "20", "--out", str(out)],
+                             "fixed:1500:40:400000", "--start", "20", "--out", str(out)],
                             stderr=subprocess.PIPE, text=True, cwd=tmp_path)
     lines = []
     try:
