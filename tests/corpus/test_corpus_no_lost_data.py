@@ -9,6 +9,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -148,9 +149,13 @@ def test_ctrl_c_during_a_run(tmp_path):
     out.mkdir()
     for name in ("timeseries.csv", "summary.json", "report.html", "audit.xlsx"):
         (out / name).write_bytes(OLD)
+
+    def as_from_a_shell():  # Ctrl-C as a terminal gives it: the test runner's own SIGINT state not inherited
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
     proc = subprocess.Popen([sys.executable, "-m", "thermograph.cli", "run", str(engine), "--cycle",
                              "fixed:1500:40:400000", "--start", "20", "--out", str(out)],
-                            stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+                            stderr=subprocess.PIPE, text=True, cwd=tmp_path, preexec_fn=as_from_a_shell)
     lines = []
     try:
         t0 = time.monotonic()
@@ -158,6 +163,8 @@ def test_ctrl_c_during_a_run(tmp_path):
             lines.append(line)
             if "100.0 %" in line:
                 time.sleep(0.2)
+                status = Path(f"/proc/{proc.pid}/status")
+                lines += [x for x in status.read_text().splitlines() if x.startswith("Sig")] if status.exists() else []
                 proc.send_signal(signal.SIGINT)
                 break
             assert time.monotonic() - t0 < 60, lines
