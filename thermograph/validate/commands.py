@@ -121,7 +121,9 @@ def run_diagnose(graph, source: str, measurements, out, apply=None, cycle=None, 
     if not quiet:
         print(_table(doc["errors_before"]))
     for w in doc["warnings"]:  # before the verdict: a start that does not match the test is no missing effect
-        print(f"thermograph: warning: {w}; the candidates below fit that misfit too", file=sys.stderr)
+        # what the reader did with the file is said as it is; a mismatch of the test is one the candidates fit too
+        tail = "" if w in meas.notes else "; the candidates below fit that misfit too"
+        print(f"thermograph: warning: {w}{tail}", file=sys.stderr)
     if not quiet:
         print(f"verdict: {d.verdict}")
         for c in doc["candidates"][:5]:

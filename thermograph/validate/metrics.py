@@ -20,14 +20,14 @@ from thermograph.simulate.crossing import first_crossing
 #: long against sensor noise correlation (a few s, also a logger interpolating a slower sensor).
 NOISE_WINDOW_S = 31.0
 #: Samples in that window at one sample a second (odd), used when no sample times are given.
-NOISE_WINDOW = 31
+NOISE_WINDOW = int(NOISE_WINDOW_S)
 #: Consistency factor of the median absolute deviation for a normal distribution.
 MAD_TO_SIGMA = 1.4826
 #: Spikes beyond this many robust deviations are clipped before the RMS of the noise.
 CLIP = 5.0
 #: Span of the running median of the local robust deviation [s] (101 samples at 1 Hz).
 LOCAL_S = 101.0
-LOCAL = 101
+LOCAL = int(LOCAL_S)
 #: Warm-up stages by coolant temperature [K]: below 50 degC cold, 50-80 degC warming, above warm.
 STAGES = (("cold", -np.inf, 323.15), ("warming", 323.15, 353.15), ("warm", 353.15, np.inf))
 
