@@ -194,13 +194,43 @@ def test_an_encrypted_workbook_says_so(tmp_path):
         read_workbook(path)
 
 
-def test_merged_data_cells(tmp_path):
-    # two node rows sharing one merged kind cell: the second row would read an empty kind
+def test_merged_cells_in_a_computed_column(tmp_path):
+    # two node rows sharing one merged capacity cell: Excel gives the second row nothing, so must thermograph
     def edit(s):
         s["Nodes"].append(["m2", "solid", 10])
         s["Links"].append(["r2", "resistance", "m2", "air", 1])
-    with pytest.raises(WorkbookError, match=r"Nodes!B3:B4: merged cells: each row needs its own value"):
-        read_workbook(make(tmp_path, edit, merge=("Nodes", "B3:B4")))
+    with pytest.raises(WorkbookError, match=r"Nodes!C2:C3: merged cells over column 'capacity': each row needs its "
+                                            r"own value there"):
+        read_workbook(make(tmp_path, edit, merge=("Nodes", "C2:C3")))
+    # a merge over a word column and a computed one is refused too, naming the computed one
+    with pytest.raises(WorkbookError, match=r"Nodes!B2:C2: merged cells over column 'capacity'"):
+        read_workbook(make(tmp_path, edit, merge=("Nodes", "B2:C2")))
+
+
+def test_merged_word_cells_read_as_the_sheet_shows_them(tmp_path):
+    # one kind cell over two node rows: both rows show "solid", and both read so
+    def edit(s):
+        s["Nodes"][0].append("description")
+        s["Nodes"].insert(2, ["m2", None, 10])
+        s["Links"].append(["r2", "resistance", "m2", "air", 1])
+    g = read_workbook(make(tmp_path, edit, merge=("Nodes", "B2:B3")))
+    assert g.nodes["m2"].kind == "solid" and g.nodes["m1"].kind == "solid"
+
+    # a description written wide over the columns beside it (outside the sheet's columns): read as written
+    def wide(s):
+        s["Sources"][0].append("description")
+        s["Sources"][1] += ["heater on the block", None, None]
+    g = read_workbook(make(tmp_path, wide, merge=("Sources", "D2:F2")))
+    assert g.sources["s"].description == "heater on the block"
+
+    # a description over two rows and two of the sheet's text columns: each row gets it once, in the first
+    def both(s):
+        s["Parameters"][0] += ["description", "origin"]
+        s["Parameters"][1] += ["block mass", None]
+        s["Parameters"][2] += [None, "estimate"]
+    g = read_workbook(make(tmp_path, both, merge=("Parameters", "D2:E3")))
+    assert [(p.description, p.origin) for p in (g.parameters["C_m"], g.parameters["R_wall"])] == \
+        [("block mass", ""), ("block mass", "")]
 
 
 def test_writer_refuses_names_a_workbook_cannot_hold(tmp_path):

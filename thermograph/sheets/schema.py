@@ -60,6 +60,10 @@ Design decisions
 - Standard inputs (N, torque, T_amb) used by a formula are declared
   automatically; others must be rows of Inputs.
 - Sheets ``Functions`` (written by the template) and any unknown sheet are ignored.
+- Merged cells read as the sheet shows them in columns of words (``text``,
+  ``enum``): a group over six rows is each row's group, a description merged wide
+  is that row's description. In any other column a merge is an error, since
+  Excel keeps the value in the first cell only and computes the others as empty.
 """
 
 from __future__ import annotations

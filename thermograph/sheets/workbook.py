@@ -131,14 +131,12 @@ class _Sheet:
         self.rows: list[dict[str, tuple[object, str]]] = []
         self.row_of: dict[str, int] = {}
         letters = {}
-        for rng in ws.merged_cells.ranges:
+        merged = list(ws.merged_cells.ranges)
+        for rng in merged:
             if rng.min_row <= 1:
                 problems.add(f"{spec.name}!{rng.coord}", "merged header cells: the header row needs one "
                                                         "column name per cell")
                 return
-            # a merged range keeps its value in the first cell only: the rows it covers would read empty
-            problems.add(f"{spec.name}!{rng.coord}", "merged cells: each row needs its own value in each cell; "
-                                                    "unmerge them and fill every cell")
         if ws.max_row > MAX_ROWS:
             problems.add(f"{spec.name}", f"{ws.max_row} rows, more than the limit of {MAX_ROWS}")
             return
@@ -169,16 +167,49 @@ class _Sheet:
         for cell in header:
             if not _empty(cell.value) and schema.header_key(cell.value) in known:
                 idx[known[schema.header_key(cell.value)].name] = cell.column - 1
+        fill = self._merged_values(ws, merged, idx, problems)
         for r, row in enumerate(rows, start=2):
             values = {}
             for name, i in idx.items():
-                v = row[i].value if i < len(row) else None
+                v = fill.get((r, i + 1), row[i].value if i < len(row) else None)
                 if isinstance(v, str):
                     v = v.strip()
                 values[name] = (None if _empty(v) else v, f"{spec.name}!{letters[name]}{r}")
             if all(v is None for v, _ in values.values()):
                 continue
             self.rows.append(values)
+
+
+    def _merged_values(self, ws, merged, idx, problems) -> dict[tuple[int, int], object]:
+        """What merged data cells read as: {(row, column): value}, as the sheet shows them.
+
+        A merged range keeps its value in its first cell only, and openpyxl reads the cells it
+        covers as empty. Over rows, in a column of words (text, kinds), the value is shown on
+        every row and is read so ("block" as the group of six nodes; a description over several
+        columns). A column Excel computes with or that names an item keeps one value per cell:
+        there a merge is an error, since Excel would give the covered rows nothing.
+        """
+        kind_at = {i + 1: self.spec.column(name) for name, i in idx.items()}
+        fill = {}
+        for rng in merged:
+            cols = [kind_at[c] for c in range(rng.min_col, rng.max_col + 1) if c in kind_at]
+            if any(c.kind not in ("text", "enum") for c in cols):
+                bad = next(c.name for c in cols if c.kind not in ("text", "enum"))
+                problems.add(f"{self.spec.name}!{rng.coord}", f"merged cells over column {bad!r}: each row needs "
+                                                             f"its own value there; unmerge them and fill every cell")
+                continue
+            if not cols:
+                continue  # outside the sheet's columns: layout only
+            # the value goes to the range's first sheet column on each row it covers; over columns it is
+            # one text shown wide, not a value for each of them
+            first = min(c for c in range(rng.min_col, rng.max_col + 1) if c in kind_at)
+            value = ws.cell(rng.min_row, rng.min_col).value
+            for r in range(rng.min_row, rng.max_row + 1):
+                fill[(r, first)] = value
+                for c in range(rng.min_col, rng.max_col + 1):
+                    if c in kind_at and c != first:
+                        fill[(r, c)] = None
+        return fill
 
 
 #: The keys of the Operating sheet (the command line's defaults and the engine's name and swept volume).
