@@ -245,7 +245,7 @@ def cmd_equations(args) -> int:
 def cmd_compare(args) -> int:
     from thermograph.validate.commands import run_compare
     return run_compare(load_graph(args.workbook), args.measurements, args.out, args.cycle, args.start, args.quiet,
-                       source=args.workbook, ignore_unknown=args.ignore_unknown)
+                       source=args.workbook, ignore_unknown=args.ignore_unknown, fuel_density=args.fuel_density)
 
 
 def cmd_diagnose(args) -> int:
@@ -256,7 +256,7 @@ def cmd_diagnose(args) -> int:
     return run_diagnose(load_graph(args.workbook), args.workbook, args.measurements, args.out, args.apply,
                         args.cycle, args.start, args.quiet, force=args.force,
                         scheduler="serial" if args.serial else (args.scheduler or "local"), n_workers=args.workers,
-                        ignore_unknown=args.ignore_unknown)
+                        ignore_unknown=args.ignore_unknown, fuel_density=args.fuel_density)
 
 
 def cmd_new(args) -> int:
@@ -445,6 +445,8 @@ def build_parser() -> argparse.ArgumentParser:
         c.add_argument("--quiet", action="store_true", help="print nothing but errors")
         c.add_argument("--ignore-unknown", action="store_true", help="drop the file's columns that are no signal "
                        "of the model (a test bed's other channels) instead of refusing them")
+        c.add_argument("--fuel-density", type=float, metavar="KG_PER_L", help="the fuel's density, to read a "
+                       "volumetric meter's fuel column (fuel [l/h], ml/min) as the model's mass flow")
         if name == "diagnose":
             c.add_argument("--apply", type=_positive_int, metavar="N", help="add ranked candidate N (1, 2, ...) to "
                            "a new workbook and re-run")

@@ -127,3 +127,25 @@ def test_the_archive_check_speaks_the_measurement_reader_s_error(tmp_path):
         z.writestr("[Content_Types].xml", bytes(8 * 2**20))  # 8 MiB of zeros: about 1000:1, over the 200:1 limit
     with pytest.raises(MeasurementError, match=r"bomb.xlsx: member \[Content_Types\].xml compresses \d+:1"):
         check_archive(path, MeasurementError)
+
+
+def test_compare_reads_a_volumetric_fuel_meter_with_its_density(tmp_path, capsys):
+    from pathlib import Path
+    viper = Path(__file__).parents[2] / "engines" / "viper.xlsx"  # the corpus engine has no fuel model
+    path = _text(tmp_path, "m.csv", "time_s,T:sump,fuel [l/h]\n" +
+                 "".join(f"{t},{20 + t / 10:.2f},3.6\n" for t in range(0, 120, 10)))
+    out = tmp_path / "out"
+    base = ["compare", str(viper), "--measurements", str(path), "--out", str(out), "--quiet",
+            "--cycle", "fixed:2000:30:120", "--start", "20"]
+    code, err = run_cli(base, capsys)
+    assert_user_error(code, err, "^" + re.escape(str(path)) + r" line 1, column C \(fuel \[l/h\]\): 'l/h' is a "
+                                                             r"volume flow.*--fuel-density KG_PER_L")
+    assert not out.exists() or not any(out.iterdir())
+    import json
+    bias = {}
+    for density in ("0.745", "0.8"):
+        code, err = run_cli(base + ["--fuel-density", density], capsys)
+        assert code == 0, err
+        bias[density] = json.loads((out / "comparison.json").read_text())["errors"]["fuel"]["overall"]["bias"]
+    # 3.6 l/h is 1 ml/s: the denser fuel is 0.055 g/s more measured, so the model's bias falls by that
+    assert bias["0.745"] - bias["0.8"] == pytest.approx(0.055, abs=1e-9)

@@ -197,7 +197,7 @@ def test_diagnose_passes_force_and_the_scheduler_through(tmp_path, capsys, monke
     calls = []
 
     def record(graph, source, measurements, out, apply=None, cycle=None, start=None, quiet=False, force=False,
-               scheduler=None, n_workers=2, ignore_unknown=False):
+               scheduler=None, n_workers=2, ignore_unknown=False, fuel_density=None):
         calls.append((force, scheduler, n_workers))
         return 0
     monkeypatch.setattr(commands, "run_diagnose", record)

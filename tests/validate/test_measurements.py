@@ -259,3 +259,24 @@ def test_compare_warns_where_measured_torque_leaves_the_rated_range(tmp_path, ca
     (tmp_path / "m.csv").write_text("\n".join(rows) + "\n")
     assert main(["compare", "viper", "--measurements", str(tmp_path / "m.csv"), "--out", str(tmp_path / "c")]) == 0
     assert "the measured test has torque up to 420 N m, beyond the engine's rated 340 N m" in capsys.readouterr().err
+
+
+def test_a_volumetric_fuel_meter_reads_through_the_fuels_density(tmp_path):
+    p = write(tmp_path, "time_s,T:coolant,fuel [l/h]\n0,20,3.6\n1,21,7.2\n")
+    # without a density there is no mass flow: refused, naming the column and the option
+    with pytest.raises(MeasurementError, match=r"m\.csv line 1, column C \(fuel \[l/h\]\): 'l/h' is a volume flow; "
+                                               r"the model's fuel is a mass flow \[g/s\]: give the fuel's density "
+                                               r"with --fuel-density"):
+        read_measurements(p, KNOWN)
+    # 3.6 l/h = 1 ml/s; at 0.745 kg/l that is 0.745 g/s
+    m = read_measurements(p, KNOWN, fuel_density=0.745)
+    assert list(m.signals["fuel"]) == pytest.approx([0.745, 1.49])
+    # 45 ml/min = 0.75 ml/s, 0.6 g/s at 0.8 kg/l
+    p = write(tmp_path, "time_s,fuel (ml/min)\n0,45\n1,45\n")
+    assert read_measurements(p, KNOWN, fuel_density=0.8).signals["fuel"][0] == pytest.approx(0.6)
+    # a density in kg/m^3 is a factor 1000 out
+    with pytest.raises(MeasurementError, match=r"fuel density 745 kg/l: a fuel has 0\.45-1 kg/l \(kg/m\^3 given\?"):
+        read_measurements(p, KNOWN, fuel_density=745.0)
+    # a mass flow column does not need (or use) the density
+    p = write(tmp_path, "time_s,fuel_kg_h\n0,1.8\n1,1.8\n")
+    assert read_measurements(p, KNOWN, fuel_density=0.745).signals["fuel"][0] == pytest.approx(0.5)

@@ -31,7 +31,7 @@ def _table(doc_errors: dict) -> str:
 
 
 def run_compare(graph, measurements, out, cycle=None, start=None, quiet=False, source=None,
-                ignore_unknown=False) -> int:
+                ignore_unknown=False, fuel_density=None) -> int:
     """``thermograph compare``: run the model on the measured test; write comparison.json and comparison.html.
 
     ``source`` is the workbook's path (with the measurement and cycle files, never overwritten by an output)."""
@@ -39,7 +39,8 @@ def run_compare(graph, measurements, out, cycle=None, start=None, quiet=False, s
     refuse_overwriting_inputs(out, ("comparison.json", "comparison.html", "timeseries.csv"),
                               [source, measurements, cycle])
     model = compile_graph(graph)
-    meas = read_measurements(measurements, known_signals(model), ignore_unknown=ignore_unknown)
+    meas = read_measurements(measurements, known_signals(model), ignore_unknown=ignore_unknown,
+                             fuel_density=fuel_density)
     cmp = compare(model, meas, cycle=cycle, start=start)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -83,7 +84,8 @@ def _patched_path(source: str, out: Path, n: int, force: bool = False) -> Path:
 
 
 def run_diagnose(graph, source: str, measurements, out, apply=None, cycle=None, start=None, quiet=False,
-                 force=False, scheduler=None, n_workers=2, ignore_unknown=False) -> int:
+                 force=False, scheduler=None, n_workers=2, ignore_unknown=False,
+                 fuel_density=None) -> int:
     """``thermograph diagnose``: compare, localise, discover; with ``apply`` add candidate N and re-run.
 
     ``force`` lets ``--apply`` replace an earlier patched workbook in ``out`` (never the input);
@@ -99,7 +101,8 @@ def run_diagnose(graph, source: str, measurements, out, apply=None, cycle=None, 
     path = _patched_path(source, out, apply, force) if apply is not None else None
     # the engine with every candidate effect at null: the diagnosis compiles the same graph (a cache hit then)
     model = compile_graph(combined(graph)[0])
-    meas = read_measurements(measurements, known_signals(model), ignore_unknown=ignore_unknown)
+    meas = read_measurements(measurements, known_signals(model), ignore_unknown=ignore_unknown,
+                             fuel_density=fuel_density)
     where = {None: "", "serial": "", "local": f" on a local Dask cluster of {n_workers} workers"}.get(
         scheduler, f" on the Dask cluster at {scheduler}")
     _say(quiet, f"diagnosing {graph.name} against {meas.source} ({', '.join(meas.signals)}){where} ...")

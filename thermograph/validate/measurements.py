@@ -85,6 +85,11 @@ _UNITS = {
     "nm": ("torque", 1.0, 0.0),
     "n m": ("torque", 1.0, 0.0), "n.m": ("torque", 1.0, 0.0), "s": ("time", 1.0, 0.0),
 }
+#: Volume flows a volumetric fuel meter logs, in l/s per unit; read as g/s through the fuel's density.
+_VOLUME_FLOW = {"l/h": 1.0 / 3600.0, "l_h": 1.0 / 3600.0, "lph": 1.0 / 3600.0, "l/min": 1.0 / 60.0,
+                "ml/min": 1e-3 / 60.0, "ml/s": 1e-3, "cm3/min": 1e-3 / 60.0, "cc/min": 1e-3 / 60.0}
+#: The densities a fuel can have [kg/l]: LPG about 0.51 to heavy diesel 0.86 at 15 degC (EN 228, EN 590).
+FUEL_DENSITY_RANGE = (0.45, 1.0)
 _SUFFIX_UNITS = {"_degc": "degC", "_k": "K", "_kpa": "kPa", "_bar": "bar", "_g_s": "g/s", "_gps": "g/s",
                  "_kg_h": "kg/h", "_kgh": "kg/h", "_rpm": "rpm", "_nm": "N m"}
 _META = re.compile(r"^(cycle|start|ambient_degc|phases|name)\s*:\s*(.*)$", re.IGNORECASE)
@@ -260,15 +265,24 @@ def suggest(name: str, known) -> list[str]:
     return out
 
 
-def _converter(name: str, unit: str | None, where: str):
+def _converter(name: str, unit: str | None, where: str, fuel_density: float | None = None):
     kind = _kind(name)
     unit = unit or _default_unit(name)
     if not unit or kind == "other":
         return lambda x: x
     key = unit.strip().lower().replace("°", "deg").replace("degrees ", "deg").replace("deg ", "deg")
+    if kind == "massflow" and key.replace("litre", "l").replace("liter", "l") in _VOLUME_FLOW:
+        # a volumetric meter: the model's fuel is a mass flow, and only the fuel's density converts it
+        if fuel_density is None:
+            raise MeasurementError(f"{unit!r} is a volume flow; the model's fuel is a mass flow [g/s]: give the "
+                                   f"fuel's density with --fuel-density KG_PER_L (EN 228 petrol 0.720-0.775, "
+                                   f"EN 590 diesel 0.820-0.845 kg/l at 15 degC)", where)
+        per_s = _VOLUME_FLOW[key.replace("litre", "l").replace("liter", "l")]
+        return lambda x: x * per_s * fuel_density * 1000.0
     if key not in _UNITS:
+        volume = f", or a volume flow ({', '.join(_VOLUME_FLOW)}) with --fuel-density" if kind == "massflow" else ""
         raise MeasurementError(f"unknown unit {unit!r} for {name}; known units: "
-                               f"{', '.join(sorted({k for k, v in _UNITS.items() if v[0] == kind}))}", where)
+                               f"{', '.join(sorted({k for k, v in _UNITS.items() if v[0] == kind}))}{volume}", where)
     ukind, factor, offset = _UNITS[key]
     if ukind != kind:
         raise MeasurementError(f"unit {unit!r} is a {ukind} unit but {name} is a {kind}", where)
@@ -365,7 +379,8 @@ def _open_xlsx(path: Path):
     return ws.title, rows()
 
 
-def read_measurements(path, known=None, ignore_unknown: bool = False) -> Measurements:
+def read_measurements(path, known=None, ignore_unknown: bool = False,
+                      fuel_density: float | None = None) -> Measurements:
     """Read a measurement file (CSV or xlsx).
 
     Parameters
@@ -378,6 +393,9 @@ def read_measurements(path, known=None, ignore_unknown: bool = False) -> Measure
     ignore_unknown
         Drop columns that are no signal of the model (a test bed's other channels), with a note,
         instead of refusing them.
+    fuel_density
+        The fuel's density [kg/l] that converts a volumetric meter's fuel column (``fuel [l/h]``,
+        ``ml/min``) to the model's g/s; without it such a column is refused.
 
     Raises
     ------
@@ -390,6 +408,9 @@ def read_measurements(path, known=None, ignore_unknown: bool = False) -> Measure
         the header says (kelvin under degC, milliseconds under seconds).
     """
     path = Path(path)
+    if fuel_density is not None and not FUEL_DENSITY_RANGE[0] <= fuel_density <= FUEL_DENSITY_RANGE[1]:
+        raise MeasurementError(f"fuel density {fuel_density:g} kg/l: a fuel has {FUEL_DENSITY_RANGE[0]:g}-"
+                               f"{FUEL_DENSITY_RANGE[1]:g} kg/l (kg/m^3 given? 745 kg/m^3 is 0.745)")
     if not path.exists():
         raise MeasurementError("no such measurement file", str(path))
     xlsx = path.suffix.lower() in (".xlsx", ".xlsm")
@@ -460,7 +481,7 @@ def read_measurements(path, known=None, ignore_unknown: bool = False) -> Measure
             problems.append(f"{cell}: {h!r} and {other!r} are both the signal {name}")
             continue
         names[i] = name
-        convs[i] = _converter(name, unit, cell)
+        convs[i] = _converter(name, unit, cell, fuel_density)
     if problems:
         raise MeasurementError(problems[0] if len(problems) == 1 else
                                f"{len(problems)} problems in the header:\n" + "\n".join(f"  - {p}" for p in problems))
