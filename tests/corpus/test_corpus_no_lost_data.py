@@ -8,7 +8,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -139,11 +138,25 @@ def test_run_outputs_are_a_set_an_interrupted_run_keeps_the_previous_set(tmp_pat
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before  # not a mix of two runs
 
 
+# The child of the Ctrl-C test: thermograph's own command line, with the rename of each finished output into the
+# staging area held until the signal comes, so that the signal lands while outputs are being written (a file
+# written, the others not, none renamed) however loaded the machine is.
+_HELD_AT_STAGING = """
+import os, sys, time
+real = os.replace
+def held(src, dst):
+    real(src, dst)
+    if ".staged" in os.fspath(dst):
+        print("staged " + os.path.basename(os.fspath(dst)), file=sys.stderr, flush=True)
+        time.sleep(60)
+os.replace = held
+from thermograph.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
 def test_ctrl_c_during_a_run(tmp_path):
-    # a subprocess and a real SIGINT: the corpus engine over a 400000 s fixed point integrates in a fraction of a
-    # second and then spends many seconds writing 400001 output rows; the signal comes when the progress bar
-    # reaches 100 %, i.e. while the outputs are being written (with 20001 rows, two test suites sharing the two
-    # cores once let the run finish writing before the signal arrived, and 100001 rows under a third job)
+    # a subprocess and a real SIGINT while the outputs are being written: the folder keeps the previous run's set
     engine = workbook(tmp_path)
     out = tmp_path / "out"
     out.mkdir()
@@ -153,27 +166,23 @@ def test_ctrl_c_during_a_run(tmp_path):
     def as_from_a_shell():  # Ctrl-C as a terminal gives it: the test runner's own SIGINT state not inherited
         signal.signal(signal.SIGINT, signal.SIG_DFL)
         signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
-    proc = subprocess.Popen([sys.executable, "-m", "thermograph.cli", "run", str(engine), "--cycle",
-                             "fixed:1500:40:400000", "--start", "20", "--out", str(out)],
+    proc = subprocess.Popen([sys.executable, "-c", _HELD_AT_STAGING, "run", str(engine), "--cycle",
+                             "fixed:1500:40:2000", "--start", "20", "--out", str(out)],
                             stderr=subprocess.PIPE, text=True, cwd=tmp_path, preexec_fn=as_from_a_shell)
     lines = []
     try:
-        t0 = time.monotonic()
         for line in proc.stderr:
             lines.append(line)
-            if "100.0 %" in line:
-                time.sleep(0.2)
-                status = Path(f"/proc/{proc.pid}/status")
-                lines += [x for x in status.read_text().splitlines() if x.startswith("Sig")] if status.exists() else []
+            if line.startswith("staged "):
                 proc.send_signal(signal.SIGINT)
                 break
-            assert time.monotonic() - t0 < 60, lines
         rest = proc.stderr.read()
         code = proc.wait(timeout=60)
     finally:
         if proc.poll() is None:
             proc.kill()
             proc.wait()
+    assert any(x.startswith("staged ") for x in lines), lines + [rest]  # the signal came while writing
     assert code == 130, lines + [rest]
     assert rest == "thermograph: interrupted\n"  # one line, no traceback
     assert sorted(p.name for p in out.iterdir()) == ["audit.xlsx", "report.html", "summary.json", "timeseries.csv"]
