@@ -8,6 +8,7 @@ one-paragraph message with exit code 2 (``--debug`` shows the traceback).
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import sys
 from pathlib import Path
@@ -24,6 +25,9 @@ AMBIENT_HELP = ("test cell temperature in degC for the whole run (default: the -
 #: later (compiling, e.g. an algebraic loop at "node s1") still names the cell.
 _CELLS: dict[str, str] = {}
 _ITEM_LOCATION = re.compile(r"^(node|link|flow|source|friction|parameter|signal|event|switch|input) \w+$")
+
+
+WORKBOOK_HELP = "engine workbook (.xlsx), or a shipped engine by name: viper, cvh, demo"
 
 
 def load_graph(source: str):
@@ -236,9 +240,26 @@ def _warm_up_line(summary) -> str:
 
 def cmd_equations(args) -> int:
     from thermograph.compile import balance_text, compile_graph
+    from thermograph.compile.inspect import term_names, term_text
+    if args.node and args.term:
+        raise ThermographError("--node prints a node's balance, --term one term; give one of them")
     model = compile_graph(load_graph(args.workbook))
-    nodes = [args.node] if args.node else list(model.states + model.algebraic_nodes)
-    print("\n\n".join(balance_text(model.system, n, args.format) for n in nodes))
+    if args.term:
+        text = term_text(model.system, args.term, args.format)
+    else:
+        if args.node and args.node not in model.graph.nodes and args.node in term_names(model.system):
+            raise ThermographError(f"{args.node!r} is a {term_names(model.system)[args.node]}, not a node: "
+                                   f"--term {args.node} prints it", location=f"node {args.node}")
+        nodes = [args.node] if args.node else list(model.states + model.algebraic_nodes)
+        text = "\n\n".join(balance_text(model.system, n, args.format) for n in nodes)
+        also = term_names(model.system).get(args.node) if args.node else None
+        if also:  # the piston skirt is a node and a friction term
+            text += f"\n{'%' if args.format == 'latex' else ''}  ({args.node} is also a {also}: --term {args.node})"
+    try:
+        print(text)
+        sys.stdout.flush()
+    except BrokenPipeError:  # `thermograph equations ... | head`: the reader has what it wanted
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     return 0
 
 
@@ -371,7 +392,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--debug", action="store_true", help="show tracebacks of errors")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="simulate an engine over a cycle and write timeseries, summary and reports")
-    r.add_argument("workbook", help="engine workbook (.xlsx) or 'demo'")
+    r.add_argument("workbook", help=WORKBOOK_HELP)
     r.add_argument("--cycle", help="anedc, nedc, anedc-stop-start, plunge, fixed:RPM:NM:SECONDS or FILE.csv")
     r.add_argument("--start", help="cold, hot or a start temperature in degC (a soak: the test cell and every node "
                                    "without its own Nodes 'initial' at that temperature, the cell unless --ambient; "
@@ -409,13 +430,13 @@ def build_parser() -> argparse.ArgumentParser:
     st = sub.add_parser("study", help="run one of the thesis's studies (or all) and write tables, plots and a page")
     st.add_argument("name", help="hot-vs-cold, friction-fuel, oil-heating, cooler-effectiveness, local-temperature, "
                     "ancillary-pumps, stop-start, oil-heat-sources, bulk-vs-local, warm-up-friction or all")
-    st.add_argument("workbook", help="engine workbook (.xlsx) or 'viper', 'demo'")
+    st.add_argument("workbook", help=WORKBOOK_HELP)
     st.add_argument("--out", default="out", help="output folder (default ./out; 'all' writes one folder per study)")
     st.add_argument("--quiet", action="store_true", help="print nothing but the verdicts and errors")
     st.set_defaults(func=cmd_study)
     sw = sub.add_parser("sweep", help="run every combination of some parameters' values (vectorised batches, "
                         "fanned out with Dask)")
-    sw.add_argument("workbook", help="engine workbook (.xlsx) or 'viper', 'demo'")
+    sw.add_argument("workbook", help=WORKBOOK_HELP)
     sw.add_argument("--vary", action="append", required=True, metavar="NAME=START:STOP:COUNT",
                     help="a base parameter and its evenly spaced values (repeat for a grid)")
     _dask_options(sw)
@@ -427,16 +448,19 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--quiet", action="store_true", help="print nothing but errors")
     sw.set_defaults(func=cmd_sweep)
     e = sub.add_parser("equations", help="print node energy balances exactly as compiled")
-    e.add_argument("workbook", help="engine workbook (.xlsx) or 'demo'")
-    e.add_argument("--node", help="one node (default: all)")
-    e.add_argument("--format", choices=("text", "latex"), default="text")
+    e.add_argument("workbook", help=WORKBOOK_HELP)
+    e.add_argument("--node", help="one node's balance (default: every node's)")
+    e.add_argument("--term", help="one friction term, link, source, flow or signal by name (P:piston_skirt, "
+                                  "m_fuel): its expression and what it uses")
+    e.add_argument("--format", choices=("text", "latex"), default="text",
+                   help="plain text (default) or LaTeX, the terms' labels in %% comments")
     e.set_defaults(func=cmd_equations)
     for name, func, text in (("compare", cmd_compare, "hold the model against measurements: errors, noise floors, "
                               "residual plots"),
                              ("diagnose", cmd_diagnose, "compare, find where the model fails and which effect "
                               "is missing; --apply N adds candidate N")):
         c = sub.add_parser(name, help=text)
-        c.add_argument("workbook", help="engine workbook (.xlsx) or 'demo'")
+        c.add_argument("workbook", help=WORKBOOK_HELP)
         c.add_argument("--measurements", required=True, help="measurement file (.csv or .xlsx)")
         c.add_argument("--out", default="out", help="output folder (default ./out)")
         c.add_argument("--cycle", help="cycle of the test when the file has no N and torque columns")

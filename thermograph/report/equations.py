@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from thermograph.compile.inspect import balance, balance_text
+from thermograph.compile.inspect import balance, balance_text, definitions, display_terms, text
 from thermograph.simulate.balances import Term
 from thermograph.report.mathml import to_mathml
 
@@ -48,26 +48,36 @@ def node_equations(result, terms: list[Term] | None = None, nodes=None) -> list[
     docs = []
     for name in nodes if nodes is not None else (*model.states, *model.algebraic_nodes):
         node = g.nodes[name]
-        eq, node_terms = balance(system, name)
-        used = set()
-        for e in [eq.lhs, *node_terms.values()]:
-            used |= {s.name for s in sp.sympify(e).free_symbols if s.name in g.parameters}
-        rows = [{"term": k, "text": sp.sstr(v), "mathml": _mathml(v), "energy_kJ": energy.get((name, k))}
-                for k, v in node_terms.items()]
+        eq, _ = balance(system, name)
+        node_terms = display_terms(system, name)  # a friction term as its share of the term's power
         closed = alg[name].explicit if name in alg else None
+        defs = definitions(system, [*node_terms.values(), closed])
+        used = set()
+        for e in [eq.lhs, *node_terms.values(), closed, *(d.expr for d in defs)]:
+            if e is not None:
+                used |= {s.name for s in sp.sympify(e).free_symbols if s.name in g.parameters}
+        rows = [{"term": k, "text": text(v), "mathml": _mathml(v), "energy_kJ": energy.get((name, k))}
+                for k, v in node_terms.items()]
+        defined = [{"name": d.name, "kind": d.kind, "unit": d.unit, "note": d.note,
+                    "text": d.formula or (text(d.expr) if d.expr is not None else ""),
+                    "mathml": _mathml(d.expr) if d.expr is not None and not d.formula else None}
+                   for d in defs if d.kind != "further"]
+        further = [d.name for d in defs if d.kind == "further"]
         params = []
         for p in sorted(used):
             par = g.parameters[p]
             params.append({"name": p, "value": model.parameter(p), "unit": par.unit,
-                           "formula": None if par.value.is_Number else sp.sstr(par.value),
+                           "formula": None if par.value.is_Number else text(par.value),
                            "description": par.description, "origin": par.origin})
         docs.append({
             "node": name, "kind": node.kind, "group": node.group, "description": node.description,
-            "lhs_mathml": _mathml(eq.lhs), "lhs_text": sp.sstr(eq.lhs),
+            "lhs_mathml": _mathml(eq.lhs), "lhs_text": text(eq.lhs),
             "terms": rows,
+            "defined": defined,
+            "further": further,
             "closed_form_mathml": _mathml(sp.Eq(node.T, closed, evaluate=False), "block") if closed is not None
             else None,
-            "closed_form_text": sp.sstr(closed) if closed is not None else None,
+            "closed_form_text": text(closed) if closed is not None else None,
             "newton": name in alg and closed is None,
             "parameters": params,
             "text": balance_text(system, name),

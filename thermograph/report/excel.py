@@ -95,6 +95,10 @@ def workbook_context(result, summary: dict, equations: list[dict] | None = None)
         for t in doc["terms"]:
             eq_rows.append({"node": doc["node"], "kind": doc["kind"], "group": doc["group"], "term": t["term"],
                             "expression": t["text"], "energy_kJ": t["energy_kJ"]})
+        for d in doc.get("defined", ()):
+            eq_rows.append({"node": doc["node"], "kind": doc["kind"], "group": doc["group"],
+                            "term": f"where {d['name']} [{d['unit']}] =" if d["unit"] else f"where {d['name']} =",
+                            "expression": d["text"] or d["note"], "energy_kJ": None})
         if doc["closed_form_text"]:
             eq_rows.append({"node": doc["node"], "kind": doc["kind"], "group": doc["group"],
                             "term": f"closed form: T_{doc['node']} =", "expression": doc["closed_form_text"],

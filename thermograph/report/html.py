@@ -118,7 +118,7 @@ def context(result, summary: dict, figures: bool = True) -> dict:
     for doc in eqs:
         for key in ("lhs_mathml", "closed_form_mathml"):
             doc[key] = Markup(doc[key]) if doc[key] else None  # generated MathML: the printer escapes text
-        for row in doc["terms"]:
+        for row in (*doc["terms"], *doc["defined"]):
             row["mathml"] = Markup(row["mathml"]) if row["mathml"] else None
     return {
         "s": s,

@@ -13,6 +13,8 @@ from __future__ import annotations
 import sympy as sp
 from sympy.printing.mathml import MathMLPresentationPrinter
 
+from thermograph.compile.inspect import decimal
+
 _NS = "http://www.w3.org/1998/Math/MathML"
 
 
@@ -33,6 +35,37 @@ class _Printer(MathMLPresentationPrinter):
 
     def _print_Symbol(self, sym, style="plain"):
         return self._name(sym.name)
+
+    def _print_Rational(self, e):
+        d = decimal(e)  # a typed 0.294 as the decimal, not 147/500
+        if d is None:
+            return super()._print_Rational(e)
+        mn = self.dom.createElement("mn")
+        mn.appendChild(self.dom.createTextNode(d))
+        return mn
+
+    def _print_Mul(self, expr):
+        c, rest = expr.as_coeff_Mul()
+        if not (isinstance(c, sp.Rational) and c.q > 4 and decimal(c)) or rest == 1:
+            return super()._print_Mul(expr)
+        mrow = self.dom.createElement("mrow")
+        mrow.appendChild(self._print_Rational(c))
+        dot = self.dom.createElement("mo")
+        dot.appendChild(self.dom.createTextNode("\u00b7"))
+        mrow.appendChild(dot)
+        inner = self._print(rest)
+        if rest.is_Add:
+            fenced = self.dom.createElement("mrow")
+            for ch in ("(", None, ")"):
+                if ch is None:
+                    fenced.appendChild(inner)
+                else:
+                    mo = self.dom.createElement("mo")
+                    mo.appendChild(self.dom.createTextNode(ch))
+                    fenced.appendChild(mo)
+            inner = fenced
+        mrow.appendChild(inner)
+        return mrow
 
     def _print_Function(self, e):
         head = self._name(type(e).__name__)
