@@ -44,6 +44,37 @@ def test_varied_values_are_checked_like_workbook_values():
     assert list(parse_vary("h_ambient=5:5:1")[1]) == [5.0]
 
 
+def test_a_name_a_sweep_cannot_vary_is_refused_before_its_values():
+    from thermograph.engine.demo import demo_engine
+    g = demo_engine()
+    with pytest.raises(ThermographError, match=r"^--vary h_ambiant: no parameter 'h_ambiant' in .*; did you mean "
+                                               r"h_ambient"):
+        validate_values(g, parse_varies(["h_ambiant=5:20:4"]))
+    with pytest.raises(ThermographError, match=r"--vary N: N is an input of the cycle, not a parameter; a fixed "
+                                               r"point sets it with --cycle fixed:RPM:NM:SECONDS"):
+        validate_values(g, parse_varies(["N=1000:2000:2"]))
+    with pytest.raises(ThermographError, match=r"cannot vary hA: it is a formula"):
+        validate_values(_model().graph, parse_varies(["hA=1:2:2"]))
+
+
+def test_varied_values_print_as_typed():
+    # linspace's 0.2 + 2 * 0.2 is 0.6000000000000001; the variant (and sweep.csv) hold 0.6
+    assert list(parse_vary("eps_cooler=0.2:1.0:5")[1]) == [0.2, 0.4, 0.6, 0.8, 1.0]
+
+
+def test_a_failing_batch_names_its_variants(monkeypatch):
+    import thermograph.simulate.sweep as sw
+    from thermograph.errors import SimulationError
+
+    def fails(*args, **kwargs):
+        raise SimulationError("the balance of film node f has no solution", location="t = 0.000 s")
+    m = _model()
+    monkeypatch.setattr(sw, "simulate_batch", fails)
+    with pytest.raises(SimulationError, match=r"^t = 0\.000 s: the balance of film node f has no solution \(in a "
+                                              r"batch of 3 variants: h = 5 \.\.\. 20, Q = 50; run one alone"):
+        sweep(m, {"h": [5.0, 10.0, 20.0], "Q": [50.0]}, Schedule({"T_amb": T_AMB}), 10.0, scheduler="serial")
+
+
 def test_parse_vary_and_grid():
     name, vals = parse_vary("h_ambient=5:20:4")
     assert name == "h_ambient" and np.allclose(vals, [5.0, 10.0, 15.0, 20.0])

@@ -50,7 +50,8 @@ def parse_vary(spec: str) -> tuple[str, np.ndarray]:
         raise ThermographError(f"--vary {spec!r}: COUNT must be at least 1")
     if count == 1 and start != stop:
         raise ThermographError(f"--vary {spec!r}: COUNT 1 is a single value, so START and STOP must be equal")
-    return name, np.linspace(start, stop, count)
+    # 12 digits: 0.2:1.0:5 gives 0.6, not linspace's 0.6000000000000001, in sweep.csv and in the variants
+    return name, np.array([float(f"{v:.12g}") for v in np.linspace(start, stop, count)])
 
 
 def parse_varies(specs) -> dict[str, np.ndarray]:
@@ -64,10 +65,27 @@ def parse_varies(specs) -> dict[str, np.ndarray]:
     return out
 
 
+def check_name(graph, name: str) -> None:
+    """Raise unless ``name`` is a parameter a sweep can vary: a number in the workbook, not a formula or an input."""
+    import difflib
+    if name in graph.inputs or name in ("N", "torque", "T_amb"):
+        raise ThermographError(f"--vary {name}: {name} is an input of the cycle, not a parameter; a fixed point "
+                               f"sets it with --cycle fixed:RPM:NM:SECONDS (one sweep per operating point)")
+    if name not in graph.parameters:
+        close = difflib.get_close_matches(name, list(graph.parameters), n=3)
+        raise ThermographError(f"--vary {name}: no parameter {name!r} in {graph.name}"
+                               + (f"; did you mean {', '.join(close)}?" if close else ""))
+    if not graph.parameters[name].value.is_Number:
+        raise ThermographError(f"cannot vary {name}: it is a formula; vary the parameters it is made of",
+                               location=f"parameter {name}")
+
+
 def validate_values(graph, vary: Mapping[str, Sequence[float]]) -> None:
     """Check every varied value, one parameter at a time, as a workbook holding it would be checked (an
     effectiveness outside [0, 1], a negative coefficient ...); raises naming the parameter and value."""
     from thermograph.errors import GraphError
+    for name in vary:
+        check_name(graph, name)
     for name, values in vary.items():
         for x in dict.fromkeys(float(v) for v in values):
             try:
@@ -82,9 +100,25 @@ def grid(vary: Mapping[str, Sequence[float]]) -> list[dict]:
     return [dict(zip(names, map(float, combo))) for combo in itertools.product(*(vary[n] for n in names))]
 
 
+def _variants_text(variants: list[dict]) -> str:
+    """The values a batch of variants spans, for a message: ``oil_C = 290 ... 330, h_mist = 50``."""
+    parts = []
+    for name in variants[0]:
+        vals = sorted({v[name] for v in variants})
+        parts.append(f"{name} = {vals[0]:g}" + (f" ... {vals[-1]:g}" if len(vals) > 1 else ""))
+    return ", ".join(parts)
+
+
 def _run_chunk(model, variants, schedule, t_end, start, rtol, atol, output_dt):
     """One task: a batch of variants; returns what the sweep keeps of it (small, to travel back)."""
-    res = simulate_batch(model, variants, schedule, t_end, start, rtol=rtol, atol=atol, output_dt=output_dt)
+    try:
+        res = simulate_batch(model, variants, schedule, t_end, start, rtol=rtol, atol=atol, output_dt=output_dt)
+    except ThermographError as exc:  # a solver failure inside a batch: say which variants it was running
+        n = len(variants)
+        exc.message += (f" (in a batch of {n} variant{'s' if n > 1 else ''}: {_variants_text(variants)}; run one "
+                        f"alone with its value in the workbook to see which)")
+        exc.args = (f"{exc.location}: {exc.message}" if exc.location else exc.message,)
+        raise
     return {"final": res.T[:, :, -1], "max": res.T.max(axis=2), "closure": res.closure_relative,
             "steps": res.stats["steps"], "wall_s": res.stats["wall_s"]}
 
