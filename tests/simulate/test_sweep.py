@@ -138,3 +138,24 @@ def test_sweep_command_writes_one_row_per_variant(tmp_path):
     info = json.load(open(tmp_path / "sweep.json"))
     assert info["scheduler"] == "serial" and info["stats"]["variants"] == 6
     assert main(["sweep", "demo", "--vary", "h_ambient=5:15", "--serial", "--out", str(tmp_path)]) == 2
+
+
+def test_each_variant_has_the_fuel_and_friction_work_of_its_own_run():
+    # the reference is the ordinary run of the same workbook value: summary.json's fuel_g and friction work
+    from pathlib import Path
+
+    from thermograph.engine.cycles import get_cycle
+    from thermograph.engine.sources import load_engine
+    from thermograph.report.summary import engine_summary
+    from thermograph.simulate import simulate
+    g = load_engine(str(Path(__file__).parents[2] / "engines" / "viper.xlsx"))
+    m = compile_graph(g)
+    sched = Schedule.from_cycle(get_cycle("fixed:2000:30:120"))
+    sched.signals["T_amb"] = 298.15
+    res = sweep(m, {"eps_cooler": [0.2, 1.0]}, sched, 120.0, start=298.15, scheduler="serial")
+    for b, eps in enumerate((0.2, 1.0)):
+        s = engine_summary(simulate(m.with_parameters(eps_cooler=eps), sched, 120.0, start=298.15))
+        assert res.fuel_g[b] == pytest.approx(s["fuel_g"], rel=1e-4)
+        assert res.friction_kJ[b] == pytest.approx(s["friction"]["total_work_kJ"], rel=1e-4)
+        assert res.rows()[b]["fuel_g"] == res.fuel_g[b]
+    assert res.friction_kJ[1] != res.friction_kJ[0]  # the cooler changes the oil's temperature, so its friction

@@ -26,6 +26,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from thermograph.errors import ThermographError
+from thermograph.simulate.balances import friction_work
 from thermograph.simulate.batch import simulate_batch
 from thermograph.simulate.inputs import Schedule
 
@@ -119,8 +120,14 @@ def _run_chunk(model, variants, schedule, t_end, start, rtol, atol, output_dt):
                         f"alone with its value in the workbook to see which)")
         exc.args = (f"{exc.location}: {exc.message}" if exc.location else exc.message,)
         raise
+    fuel, friction = np.full(len(res), np.nan), np.zeros(len(res))
+    for b in range(len(res)):  # what a run's summary.json gives, from the same samples and integrals
+        r = res.result(b)
+        if "fuel" in r.observables:
+            fuel[b] = np.trapezoid(r.observables["fuel"], r.time) if len(r.time) > 1 else 0.0
+        friction[b] = sum(friction_work(r).values()) / 1e3
     return {"final": res.T[:, :, -1], "max": res.T.max(axis=2), "closure": res.closure_relative,
-            "steps": res.stats["steps"], "wall_s": res.stats["wall_s"]}
+            "fuel_g": fuel, "friction_kJ": friction, "steps": res.stats["steps"], "wall_s": res.stats["wall_s"]}
 
 
 @dataclass
@@ -135,6 +142,9 @@ class SweepResult:
         Final and peak temperature of every state node, shape (variants, states). [K]
     closure_relative
         Energy-audit closure of each variant over its throughput. [-]
+    fuel_g, friction_kJ
+        Fuel over the run (NaN for an engine without a fuel model) [g] and the work of every friction term
+        together [kJ], per variant, as ``summary.json`` of a run gives them.
     """
 
     states: tuple
@@ -144,12 +154,19 @@ class SweepResult:
     closure_relative: np.ndarray
     scheduler: str
     stats: dict = field(default_factory=dict)
+    fuel_g: np.ndarray | None = None
+    friction_kJ: np.ndarray | None = None
 
     def rows(self) -> list[dict]:
-        """One flat record per variant: the varied values, final and peak temperatures [degC], closure."""
+        """One flat record per variant: the varied values, fuel [g] and friction work [kJ], final and peak
+        temperatures [degC], closure."""
         out = []
         for b, v in enumerate(self.variants):
             row = dict(v)
+            if self.fuel_g is not None and not np.isnan(self.fuel_g[b]):
+                row["fuel_g"] = float(self.fuel_g[b])
+            if self.friction_kJ is not None:
+                row["friction_kJ"] = float(self.friction_kJ[b])
             row.update({f"T_end:{s}": float(self.final[b, i] - KELVIN) for i, s in enumerate(self.states)})
             row.update({f"T_max:{s}": float(self.peak[b, i] - KELVIN) for i, s in enumerate(self.states)})
             row["closure_relative"] = float(self.closure_relative[b])
@@ -176,7 +193,7 @@ def dask_client(scheduler, n_workers: int = 2, processes: bool = True, timeout: 
 
 def sweep(model, vary: Mapping[str, Sequence[float]], schedule: Schedule | None = None, t_end: float | None = None,
           start="cold", *, scheduler: str | None = None, chunk: int = DEFAULT_CHUNK, n_workers: int = 2,
-          processes: bool = True, rtol: float | None = None, atol: float | None = None, output_dt: float = 10.0,
+          processes: bool = True, rtol: float | None = None, atol: float | None = None, output_dt: float = 1.0,
           timeout: float = 10.0) -> SweepResult:
     """Run every combination of ``vary`` ({base parameter: values}) over ``schedule``.
 
@@ -196,7 +213,7 @@ def sweep(model, vary: Mapping[str, Sequence[float]], schedule: Schedule | None 
     rtol, atol
         Tolerances of every variant (default: the stepper's, as for ``simulate``).
     output_dt
-        Sampling of the temperatures the peaks are taken from. [s]
+        Sampling of the temperatures the peaks and the fuel are taken from; 1 s as a run's. [s]
     timeout
         How long to try to reach a scheduler given by address. [s]
     """
@@ -233,7 +250,8 @@ def sweep(model, vary: Mapping[str, Sequence[float]], schedule: Schedule | None 
              "task_wall_s": [p["wall_s"] for p in parts], "steps": [p["steps"] for p in parts]}
     return SweepResult(tuple(model.states), variants, np.concatenate([p["final"] for p in parts]),
                        np.concatenate([p["max"] for p in parts]), np.concatenate([p["closure"] for p in parts]),
-                       label, stats)
+                       label, stats, np.concatenate([p["fuel_g"] for p in parts]),
+                       np.concatenate([p["friction_kJ"] for p in parts]))
 
 
 __all__ = ["sweep", "SweepResult", "grid", "parse_vary", "dask_client"]
