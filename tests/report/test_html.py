@@ -110,6 +110,18 @@ def test_equations_with_parameter_values(page):
     assert re.search(r"<code>R_film</code></td><td class=\"num\">0.0035</td><td>K/W</td>", sec)
 
 
+def test_a_film_balance_shows_its_flows_net_and_the_definitions_it_uses(page):
+    # the film is algebraic: its terms sum to zero over the run, so the flows' net row is minus the other terms
+    sec = re.search(r'<details id="eq-bearing_film".*?</details>\s*</details>', page, re.S).group(0)
+    rows = dict(re.findall(r"<tr><td><code>([A-Za-z]+:\w+)</code></td><td class=\"expr\">.*?</td>"
+                           r"<td class=\"num\">(-?[\d.]+)</td></tr>", sec, re.S))
+    net = float(re.search(r"the flows \(H:\) together.*?<td class=\"num\">(-?[\d.]+)</td>", sec, re.S).group(1))
+    others = sum(float(v) for k, v in rows.items() if not k.startswith("H:"))
+    assert any(k.startswith("H:") for k in rows) and net == pytest.approx(-others, abs=0.15)  # 0.1 kJ rounding
+    # the friction term's FMEP is defined under the balance, and a share of it heats the film
+    assert "<code>FMEP:main_bearings</code>" in sec and "its heat: bearing_film" in sec
+
+
 @pytest.fixture(scope="module")
 def hostile_page(hostile_report):
     return hostile_report.read_text()

@@ -58,6 +58,10 @@ def node_equations(result, terms: list[Term] | None = None, nodes=None) -> list[
                 used |= {s.name for s in sp.sympify(e).free_symbols if s.name in g.parameters}
         rows = [{"term": k, "text": text(v), "mathml": _mathml(v), "energy_kJ": energy.get((name, k))}
                 for k, v in node_terms.items()]
+        # a flow's term is the enthalpy it carries above 0 K (17 MJ into a bearing film over an aNEDC): only
+        # the flows' net is a heat the node gains or loses
+        flows = [r["energy_kJ"] for r in rows if r["term"].startswith("H:") and r["energy_kJ"] is not None]
+        net_flow = sum(flows) if len(flows) > 1 else None
         defined = [{"name": d.name, "kind": d.kind, "unit": d.unit, "note": d.note,
                     "text": d.formula or (text(d.expr) if d.expr is not None else ""),
                     "mathml": _mathml(d.expr) if d.expr is not None and not d.formula else None}
@@ -73,6 +77,7 @@ def node_equations(result, terms: list[Term] | None = None, nodes=None) -> list[
             "node": name, "kind": node.kind, "group": node.group, "description": node.description,
             "lhs_mathml": _mathml(eq.lhs), "lhs_text": text(eq.lhs),
             "terms": rows,
+            "net_flow_kJ": net_flow,
             "defined": defined,
             "further": further,
             "closed_form_mathml": _mathml(sp.Eq(node.T, closed, evaluate=False), "block") if closed is not None
