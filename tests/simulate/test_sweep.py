@@ -57,6 +57,19 @@ def test_a_name_a_sweep_cannot_vary_is_refused_before_its_values():
         validate_values(_model().graph, parse_varies(["hA=1:2:2"]))
 
 
+def test_counts_take_whole_values_and_a_generated_layout_is_not_varied():
+    g = _model().graph
+    g.parameter("NUM_CYL", 4)
+    validate_values(g, parse_varies(["NUM_CYL=3:6:4"]))  # 3, 4, 5, 6 cylinders: each a whole engine
+    with pytest.raises(ThermographError, match=r"--vary NUM_CYL = 3\.5: NUM_CYL counts or codes something and "
+                                               r"takes whole values"):
+        validate_values(g, parse_varies(["NUM_CYL=3:4:3"]))
+    g.metadata["operating"] = {"structural": "NUM_CYL=4; NUM_BEARINGS=5"}  # a multi-cylinder workbook's rows
+    with pytest.raises(ThermographError, match=r"--vary NUM_CYL: the rows of this multi-cylinder workbook were "
+                                               r"generated for one NUM_CYL"):
+        validate_values(g, parse_varies(["NUM_CYL=3:6:4"]))
+
+
 def test_varied_values_print_as_typed():
     # linspace's 0.2 + 2 * 0.2 is 0.6000000000000001; the variant (and sweep.csv) hold 0.6
     assert list(parse_vary("eps_cooler=0.2:1.0:5")[1]) == [0.2, 0.4, 0.6, 0.8, 1.0]

@@ -81,12 +81,34 @@ def check_name(graph, name: str) -> None:
                                location=f"parameter {name}")
 
 
+def _whole_number_names() -> set[str]:
+    """Parameters that count or code something (Tables 3.1-3.2: cylinders, valves, materials, follower type)."""
+    from dataclasses import fields
+
+    from thermograph.engine.dimensions import EngineDimensions
+    return {f.metadata["promets"] for f in fields(EngineDimensions)
+            if f.metadata.get("promets") and f.metadata.get("kind") in ("count", "material", "code")}
+
+
 def validate_values(graph, vary: Mapping[str, Sequence[float]]) -> None:
     """Check every varied value, one parameter at a time, as a workbook holding it would be checked (an
-    effectiveness outside [0, 1], a negative coefficient ...); raises naming the parameter and value."""
+    effectiveness outside [0, 1], a negative coefficient ...); raises naming the parameter and value.
+
+    A count or a code takes whole values only (3.5 cylinders, material 1.5), and a parameter a multi-cylinder
+    layout was generated for (Operating ``structural``) is not varied at all: its rows would not follow."""
     from thermograph.errors import GraphError
     for name in vary:
         check_name(graph, name)
+    structural = str(graph.metadata.get("operating", {}).get("structural", ""))
+    whole = _whole_number_names()
+    for name, values in vary.items():
+        if re.search(rf"(^|;)\s*{re.escape(name)}\s*=", structural):
+            raise ThermographError(f"--vary {name}: the rows of this multi-cylinder workbook were generated for one "
+                                   f"{name} (Operating structural: {structural}); generate one engine per value")
+        bad = [float(v) for v in values if name in whole and float(v) != round(float(v))]
+        if bad:
+            raise ThermographError(f"--vary {name} = {bad[0]:g}: {name} counts or codes something and takes whole "
+                                   f"values; choose START, STOP and COUNT so that every value is whole")
     for name, values in vary.items():
         for x in dict.fromkeys(float(v) for v in values):
             try:
