@@ -244,8 +244,10 @@ def cmd_equations(args) -> int:
     if args.node and args.term:
         raise ThermographError("--node prints a node's balance, --term one term; give one of them")
     model = compile_graph(load_graph(args.workbook))
+    if args.expand and not args.term:
+        raise ThermographError("--expand expands one term's correlations: give --term NAME")
     if args.term:
-        text = term_text(model.system, args.term, args.format)
+        text = term_text(model.system, args.term, args.format, expand=args.expand)
     else:
         if args.node and args.node not in model.graph.nodes and args.node in term_names(model.system):
             raise ThermographError(f"{args.node!r} is a {term_names(model.system)[args.node]}, not a node: "
@@ -452,6 +454,8 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--node", help="one node's balance (default: every node's)")
     e.add_argument("--term", help="one friction term, link, source, flow or signal by name (P:piston_skirt, "
                                   "m_fuel): its expression and what it uses")
+    e.add_argument("--expand", action="store_true", help="with --term: also the expression with its correlation "
+                                                          "calls expanded (the correlations' constants, as compiled)")
     e.add_argument("--format", choices=("text", "latex"), default="text",
                    help="plain text (default) or LaTeX, the terms' labels in %% comments")
     e.set_defaults(func=cmd_equations)

@@ -127,3 +127,20 @@ def test_the_command_line_prints_terms_and_survives_a_closed_pipe(tmp_path):
     head.stdout.close()
     err = head.stderr.read().decode()
     assert head.wait(timeout=120) == 0 and err == "", err
+
+
+def test_a_term_expanded_is_the_physics_functions_value():
+    from thermograph.graph import parameters as parammod
+    from thermograph.physics import friction
+    model = compile_graph(load_engine(str(ENGINES / "viper.xlsx")))
+    out = term_text(model.system, "piston_skirt", expand=True)
+    line = out.splitlines()[2]
+    assert line.startswith("    FMEP:piston_skirt = ") and "piston_skirt_fmep(" not in line
+    from thermograph.physics import registry
+    expanded = registry.expand(model.graph.frictions["piston_skirt"].fmep)
+    assert line == f"    FMEP:piston_skirt = {text(expanded)}"  # the printed line is that expression
+    p = parammod.resolve(model.graph.parameters)
+    at = {sp.Symbol("N", real=True): 2000.0, sp.Symbol("T_liner_mid", real=True): 380.0}
+    value = float(expanded.subs({**{sp.Symbol(k, real=True): v for k, v in p.items()}, **at}))
+    vf = friction.vogel_viscosity_factor(380.0, 0.5, p["T_ref_friction"], p["oil_B"], p["oil_C"])
+    assert value == pytest.approx(friction.piston_skirt_fmep(2000.0, p["BORE"], p["STROKE"]) * vf, rel=1e-12)

@@ -306,9 +306,12 @@ def term_names(system: SymbolicSystem) -> dict[str, str]:
     return out
 
 
-def term_text(system: SymbolicSystem, name: str, fmt: str = "text") -> str:
+def term_text(system: SymbolicSystem, name: str, fmt: str = "text", expand: bool = False) -> str:
     """One friction term, link, source, flow or signal by name: its expression, where its heat goes, and the
-    definitions and parameter values it uses (``thermograph equations --term NAME``)."""
+    definitions and parameter values it uses (``thermograph equations --term NAME``).
+
+    ``expand`` adds the expression with every correlation call replaced by the physics function's own
+    expression (``--expand``): the constants of Table 4.1 and the correlations' bodies, as compiled."""
     _check_format(fmt)
     g = system.graph
     pr = latex if fmt == "latex" else text
@@ -327,6 +330,7 @@ def term_text(system: SymbolicSystem, name: str, fmt: str = "text") -> str:
         lines = [f"{c}friction term {bare} [W], heat into the balances of "
                  f"{', '.join(fr.heat_to) or 'no node (work done outside)'}:"]
         exprs = [sp.Symbol(key, real=True)]
+        main = (f"FMEP:{bare}", sp.sympify(fr.fmep).xreplace(system.boundary_T))
     else:
         prefix = {"link": "Q:", "source": "Q:", "flow": "H:", "signal": ""}[what]
         item = g.links.get(bare) if what == "link" else g.flows.get(bare) if what == "flow" else None
@@ -345,5 +349,10 @@ def term_text(system: SymbolicSystem, name: str, fmt: str = "text") -> str:
         lines = [f"{c}{what} {bare}{ends} [{unit}]:" if unit else f"{c}{what} {bare}{ends}:"]
         lines.append(("" if fmt == "latex" else "  ") + f"{prefix}{bare} = {pr(expr)}")
         exprs = [expr]
+        main = (f"{prefix}{bare}", expr)
+    if expand:
+        from thermograph.physics import registry
+        lines.append(f"{c}  {main[0]}, its correlations expanded as compiled:")
+        lines.append(("" if fmt == "latex" else "    ") + f"{main[0]} = {pr(registry.expand(main[1]))}")
     lines += _defined_lines(system, exprs, fmt)
     return "\n".join(lines)
