@@ -114,15 +114,17 @@ def test_one_term_by_name():
         term_text(s, "m_pmp")
 
 
-def test_the_command_line_prints_terms_and_survives_a_closed_pipe(tmp_path):
-    cmd = [sys.executable, "-m", "thermograph.cli", "equations", str(ENGINES / "viper.xlsx")]
-    p = subprocess.run(cmd + ["--node", "m_pump"], capture_output=True, text=True)
-    assert p.returncode == 2 and p.stderr == ("thermograph: error: node m_pump: 'm_pump' is a signal, not a node: "
-                                              "--term m_pump prints it\n")
-    p = subprocess.run(cmd + ["--term", "m_pump"], capture_output=True, text=True)
-    assert p.returncode == 0 and p.stdout.startswith("signal m_pump [kg/s]:")
+def test_the_command_line_prints_terms_and_survives_a_closed_pipe(capsys):
+    from thermograph.cli import main
+    viper = str(ENGINES / "viper.xlsx")
+    assert main(["equations", viper, "--node", "m_pump"]) == 2
+    assert capsys.readouterr().err == ("thermograph: error: node m_pump: 'm_pump' is a signal, not a node: "
+                                       "--term m_pump prints it\n")
+    assert main(["equations", viper, "--term", "m_pump"]) == 0
+    assert capsys.readouterr().out.startswith("signal m_pump [kg/s]:")
     # `| head -1`: the reader closes the pipe after one line; no "Broken pipe" error, no traceback
-    head = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    head = subprocess.Popen([sys.executable, "-m", "thermograph.cli", "equations", viper],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     head.stdout.readline()
     head.stdout.close()
     err = head.stderr.read().decode()

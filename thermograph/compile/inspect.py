@@ -217,6 +217,16 @@ def _used_parameters(system, exprs):
     return sorted(n for n in _names(exprs) if n in g.parameters)
 
 
+def _parameter_values(system) -> dict:
+    """Every parameter's value, resolved once per system (0.17 s on the VIPER: once per node was 7 s)."""
+    values = getattr(system, "_inspect_values", None)
+    if values is None:
+        from thermograph.graph import parameters as parammod
+        values = parammod.resolve(system.graph.parameters)
+        object.__setattr__(system, "_inspect_values", values)
+    return values
+
+
 def _check_format(fmt):
     if fmt not in ("text", "latex"):
         raise GraphError(f"unknown format {fmt!r}: expected text or latex")
@@ -244,8 +254,7 @@ def _defined_lines(system, exprs, fmt) -> list[str]:
     if further:
         lines.append(("% " if fmt == "latex" else "  ") + "the signals above read: " + ", ".join(further)
                      + " (--term NAME prints one)")
-    from thermograph.graph import parameters as parammod
-    values = parammod.resolve(g.parameters)
+    values = _parameter_values(system)
     used = _used_parameters(system, [*exprs, *(d.expr for d in defs)])
     if used:
         lines.append("% parameters:" if fmt == "latex" else "  parameters:")
