@@ -162,6 +162,9 @@ def test_unknown_name_suggests_close_matches():
     raises("=PI()*BOR^2/4", "character 7: unknown name BOR; did you mean BORE?")
     raises("=T_liner_md", "character 2: unknown name T_liner_md; did you mean T_liner_mid?")
     raises("=zzz", "character 2: unknown name zzz")
+    # a deleted coefficient: the other coefficients first, not the temperature that shares more letters
+    names = {n: sp.Symbol(n) for n in ("T_coolant", "h_coolant_min", "h_ambient")}
+    raises("=h_cool", "character 2: unknown name h_cool; did you mean h_coolant_min or T_coolant?", names=names)
 
 
 def test_ambiguous_names_are_reported():

@@ -588,9 +588,13 @@ class NameTable:
         return self._index.get(name.lower(), [])
 
     def suggestions(self, name: str, n: int = 3) -> list[str]:
-        """Close matches for an unknown ``name`` (difflib, case-insensitive)."""
-        close = difflib.get_close_matches(name.lower(), list(self._index), n=n, cutoff=0.6)
-        return [self._index[c][0] for c in close]
+        """Close matches for an unknown ``name`` (difflib, case-insensitive), those of its family first: for a
+        deleted ``h_cool`` the other heat transfer coefficients (``h_coolant_min``) before ``T_coolant``, which
+        shares more letters but is a temperature."""
+        close = difflib.get_close_matches(name.lower(), list(self._index), n=max(n, 10), cutoff=0.6)
+        family = name.lower().split("_")[0]
+        close.sort(key=lambda c: c.split("_")[0] != family)  # stable: by similarity within each part
+        return [self._index[c][0] for c in close[:n]]
 
 
 def _as_table(names) -> NameTable | Callable:
