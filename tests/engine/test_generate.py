@@ -82,3 +82,45 @@ def test_a_multi_cylinder_workbook_refuses_an_edited_cylinder_count(tmp_path, ca
         read_workbook(path)
     assert err.value.location == f"Parameters!B{row}"
     assert "NUM_CYL = 4, but the rows of this workbook were generated for NUM_CYL = 3" in err.value.message
+
+
+def test_counts_and_lengths_follow_the_dimensions_and_keep_the_vipers_values():
+    # the VIPER: 4 jets (one per piston, thesis Section 5.2), 2 camshafts x 5 bearings, 380 mm main gallery
+    # (thesis Section 2.4.2), 400 mm head galleries and 4.5 l of oil, exactly as before they became formulas
+    v = resolve(generate("viper")[0].parameters)
+    assert (v["NUM_JETS"], v["N_cam_bearings"]) == (4, 10)
+    assert (v["MAIN_GAL_LEN"], v["HEAD_GAL_LEN"], v["OIL_VOL"]) == pytest.approx((0.38, 0.40, 4.5e-3), rel=1e-15)
+    # an I3: block (3 + 1/2) x 96 mm = 336 mm, so galleries x 336/432; 2 x (3 + 1) cam bearings; swept volume
+    # and oil x 3/4
+    g, notes = generate("viper", {"NUM_CYL": 3})
+    v = resolve(g.parameters)
+    assert v["BLOCK_LEN"] == pytest.approx(0.336, rel=1e-12)
+    assert (v["NUM_JETS"], v["N_cam_bearings"]) == (3, 8)
+    assert v["MAIN_GAL_LEN"] == pytest.approx(0.38 * 336 / 432, rel=1e-12)
+    assert v["HEAD_GAL_LEN"] == pytest.approx(0.40 * 336 / 432, rel=1e-12)
+    assert v["OIL_VOL"] == pytest.approx(4.5e-3 * 0.75, rel=1e-12)
+    assert any(n.startswith("OIL_VOL = 3.375 l") for n in notes)
+    # they are formula rows: the workbook shows the formula, an edit of the count moves them
+    assert str(g.parameters["NUM_JETS"].value) == "NUM_CYL"
+    assert resolve(g.with_parameters(NUM_CYL=2).parameters)["NUM_JETS"] == 2
+    # SOHC (VT_CONFIG 1, one camshaft): NUM_CYL + 1 = 5 bearings on an I4
+    assert resolve(generate("viper", {"VT_CONFIG": 1})[0].parameters)["N_cam_bearings"] == 5
+    # a measured gallery length given in the dimensions is kept as a number
+    assert resolve(generate("viper", {"NUM_CYL": 3, "MAIN_GAL_LEN": 0.31})[0].parameters)["MAIN_GAL_LEN"] == 0.31
+
+
+def test_the_bearing_film_description_does_not_count_five_bearings():
+    for cyl in (3, 6):
+        g, _ = generate("viper", {"NUM_CYL": cyl})
+        assert "five" not in g.nodes["bearing_film"].description
+        assert "NUM_BEARINGS bearings' films lumped" in g.nodes["bearing_film"].description
+
+
+def test_oil_that_does_not_fit_the_pan_is_refused(tmp_path, capsys):
+    # I3 pan: BLOCK_LEN 0.336 x CC_WIDTH (0.0831 + 0.0875) x PAN_DEPTH 1.5 x 0.0875 = 7.52 l < 20 l
+    assert main(["generate", str(tmp_path / "x.xlsx"), "--set", "NUM_CYL=3", "--set", "OIL_VOL=0.02"]) == 2
+    err = capsys.readouterr().err
+    assert "OIL_VOL = 20 l does not fit the oil pan" in err and "= 7.52 l" in err
+    assert not (tmp_path / "x.xlsx").exists()
+    # 7 l fits (oil depth 0.122 m in a 0.131 m pan)
+    assert main(["generate", str(tmp_path / "y.xlsx"), "--set", "NUM_CYL=3", "--set", "OIL_VOL=0.007"]) == 0

@@ -19,8 +19,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from thermograph.engine.viper import (RATED_RANGE, S, T, add_combustion, add_cooling, add_oil, add_oil_supply,
-                                     visc_factor)
+from thermograph.engine.viper import (RATED_RANGE, S, T, add_cam_bearings, add_combustion, add_cooling, add_oil,
+                                     add_oil_supply, visc_factor)
 from thermograph.graph import EngineGraph
 from thermograph.physics import friction as fr
 from thermograph.physics.registry import call
@@ -83,7 +83,7 @@ def add_bulk_friction(g: EngineGraph, L) -> None:
     P = g.parameter
     N = S("N")
     P("N_friction_min", 300.0, "rev/min", "lowest speed at which the correlations are evaluated", "choice")
-    P("N_cam_bearings", 10.0, "", "camshaft bearings", "DOHC I4 layout")
+    add_cam_bearings(g)  # NUM_CAMS (NUM_CYL + 1): 10 on this VIPER (DOHC) head, 5 for an SOHC head
     P("frac_friction_to_oil", 0.2, "", "share of friction heat dissipated into the oil", "thesis Section 3.9")
     P("n_bulk", 0.24, "", "bulk viscosity index", "thesis Eq. 3.32")
     Nf = sp.Max(N, S("N_friction_min"))

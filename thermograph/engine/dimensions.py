@@ -116,9 +116,11 @@ class EngineDimensions:
     shell_th: float = _f("SHELL_TH", "m", "main bearing shell wall thickness", "5.4")
     crankpin_dia: float = _f("CRANKPIN_DIA", "m", "crankpin (big-end bearing) diameter")
     crankpin_len: float = _f("CRANKPIN_LEN", "m", "crankpin (big-end bearing) length")
-    main_gal_len: float = _f("MAIN_GAL_LEN", "m", "main oil gallery length")
+    main_gal_len: float = _f("MAIN_GAL_LEN", "m", "main oil gallery length (-1: template 95/108 BLOCK_LEN, the "
+                             "VIPER's 380 mm at its 432 mm block)", "", "optional")
     main_gal_dia: float = _f("MAIN_GAL_DIA", "m", "main oil gallery diameter")
-    head_gal_len: float = _f("HEAD_GAL_LEN", "m", "length of one head oil gallery")
+    head_gal_len: float = _f("HEAD_GAL_LEN", "m", "length of one head oil gallery (-1: template 25/27 "
+                             "BLOCK_LEN, the VIPER's 400 mm at its 432 mm block)", "", "optional")
     head_gal_dia: float = _f("HEAD_GAL_DIA", "m", "head oil gallery diameter")
     num_head_gal: int = _f("NUM_HEAD_GAL", "", "number of head oil galleries", "", "count")
     oil_vol: float = _f("OIL_VOL", "m^3", "sump oil volume in circulation", "", "volume")
@@ -168,7 +170,7 @@ class EngineDimensions:
                     out.append(f"{name} = {v!r}: expected a code 1..{top} (Table 3.2)")
             elif kind == "optional" and not (v > 0 or v == -1):
                 out.append(f"{name} = {v!r}: expected a positive length [m] or -1 for "
-                           f"{'no liner' if name == 'LINER_TH' else 'unknown'}")
+                           f"{'no liner' if name == 'LINER_TH' else 'the template formula'}")
             elif kind in ("length", "conductivity", "volume", "factor", "angle") and not v > 0:
                 out.append(f"{name} = {v!r}: expected a positive value [{f.metadata['unit'] or '-'}]")
             elif kind in ("length", "optional") and v > MAX_LENGTH_M:  # mm typed as m: 87.5 for 0.0875
@@ -272,10 +274,10 @@ _VIPER_SOURCES = {
                 "bearing; real shells of this size are 1.5-2.5 mm",
     "crankpin_dia": f"{_EST}: 47 mm (about 0.9 of the main journal)",
     "crankpin_len": f"{_EST}: 20 mm",
-    "main_gal_len": "thesis Section 2.4.2 (Roberts et al. [47]): a 380 mm gallery 'representative of the "
-                    "VIPER oil gallery'",
+    "main_gal_len": "-1: the template 95/108 BLOCK_LEN, 380 mm at the VIPER's 432 mm block: thesis Section "
+                    "2.4.2 (Roberts et al. [47]), a 380 mm gallery 'representative of the VIPER oil gallery'",
     "main_gal_dia": f"{_EST}: 12 mm drilling",
-    "head_gal_len": f"{_EST}: the length of the head",
+    "head_gal_len": f"-1: the template 25/27 BLOCK_LEN, 400 mm at the VIPER's 432 mm head ({_EST})",
     "head_gal_dia": f"{_EST}: 8 mm drilling",
     "num_head_gal": "thesis Section 5.2: two parallel head galleries",
     "oil_vol": f"{_EST}: public fill volumes of the 2.0 EcoBoost disagree (4.1 l and 5.4 l with filter); "
@@ -295,7 +297,7 @@ VIPER_DIMENSIONS = EngineDimensions(
     fex=0.030, ex_valve_dia=0.030, valve_angle=math.radians(40.0), max_valve_lift=0.0085, num_in_valve=2,
     num_ex_valve=2, vt_config=4, follower_type=1,
     brg_dia=0.052, brg_len=0.018, shell_th=0.00138, crankpin_dia=0.047, crankpin_len=0.020,
-    main_gal_len=0.38, main_gal_dia=0.012, head_gal_len=0.40, head_gal_dia=0.008, num_head_gal=2,
+    main_gal_len=-1, main_gal_dia=0.012, head_gal_len=-1, head_gal_dia=0.008, num_head_gal=2,
     oil_vol=4.5e-3,
     sf_cyl_wall=1.0, sf_jacket_wall=1.0, sf_crankcase_wall=1.0, sf_cool_head=1.0, sf_cool_block=1.0,
     sf_cool_aux=1.0, sf_ring_pack=1.0, sf_head_wall=1.0, sf_piston_wall=1.0, sf_crankshaft=1.0,

@@ -13,7 +13,14 @@ What does not follow from the dimensions is said, not hidden:
   stroke, 18 m/s) unless given;
 - the radiator conductance and the coolant flow through the oil cooler, sized
   for the VIPER, are scaled with the swept volume (heat rejection goes with power,
-  power with displacement at the same BMEP and piston speed), a first sizing;
+  power with displacement at the same BMEP and piston speed), a first sizing; so is
+  the sump oil OIL_VOL (4.5 l for the VIPER's 2.0 l), refused where it does not fit
+  the generated oil pan (BLOCK_LEN x CC_WIDTH x PAN_DEPTH);
+- counts and lengths that follow the layout are formula rows of the workbook, so
+  they follow NUM_CYL, BORE_SPACE and VT_CONFIG (and an edit of them): one piston
+  cooling jet per cylinder (NUM_JETS = NUM_CYL), NUM_CAMS (NUM_CYL + 1) camshaft
+  bearings, and the main and head gallery lengths 95/108 and 25/27 BLOCK_LEN (the
+  VIPER's 380 and 400 mm at its 432 mm block);
 - everything else keeps the shipped engine's value and origin: the friction
   constants of Table 4.1 (FMEP, so they scale with the swept volume already), the
   gas-side constants, the vehicle of the aNEDC.
@@ -69,9 +76,16 @@ def dimensions_with(changes: dict[str, float], base: EngineDimensions = VIPER_DI
         values["num_bearings"] = int(changes["NUM_CYL"]) + 1
         notes.append(f"NUM_BEARINGS = {values['num_bearings']} (NUM_CYL + 1, an inline engine; --set to change)")
     try:
-        return base.replace(**values), notes
+        dims = base.replace(**values)
     except GraphError as exc:
         raise ThermographError("; ".join(exc.problems), location="--set") from None
+    ratio = swept_volume(dims) / swept_volume(base)
+    if "OIL_VOL" not in changes and ratio != 1.0:
+        # the sump oil goes with the swept volume: 4.5 l for the VIPER's 2.0 l (2.25 l per litre swept)
+        dims = dims.replace(oil_vol=base.oil_vol * ratio)
+        notes.append(f"OIL_VOL = {dims.oil_vol * 1e3:.4g} l (the VIPER's {base.oil_vol * 1e3:g} l x{ratio:.3g}, "
+                     f"with the swept volume; --set OIL_VOL=M3 to change)")
+    return dims, notes
 
 
 def generate(like: str = "viper", changes: dict[str, float] | None = None, *, name: str | None = None,

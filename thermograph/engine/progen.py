@@ -267,10 +267,31 @@ class _Builder:
                        f"{desc} (unknown in the dimensions): template {ratio} BORE for two valves, "
                        f"scaled by sqrt(2/{n}) for the same flow area")
                 continue
+            if promets in self._GALLERY_TEMPLATES and value == -1:
+                continue  # a formula of BLOCK_LEN, declared with the templates (:meth:`gallery_templates`)
             val = int(value) if isinstance(value, int) else float(value)
             self.P(promets, val, unit, desc, origin)
         self.P("NUM_RINGS", 3, "", "piston rings per piston (Table 3.1 notes: 'mean of the 3 rings')",
                "thesis Table 3.1")
+
+    #: Gallery lengths as template formulas of the block length (a -1 in the dimensions): the VIPER's
+    #: lengths at the VIPER's block length, (4 + 1/2) x 96 mm = 432 mm, so a longer or shorter block (another
+    #: cylinder count or bore spacing) carries its galleries with it. PROMETS name -> (ratio, what, origin).
+    _GALLERY_TEMPLATES = {
+        "MAIN_GAL_LEN": (_r("95") / 108, "main oil gallery length: template 95/108 BLOCK_LEN (380 mm at the "
+                         "VIPER's 432 mm block)", "thesis Section 2.4.2 (Roberts et al. [47]): a 380 mm gallery "
+                         "'representative of the VIPER oil gallery', at the VIPER's block length"),
+        "HEAD_GAL_LEN": (_r("25") / 27, "length of one head oil gallery: template 25/27 BLOCK_LEN (400 mm at "
+                         "the VIPER's 432 mm head)", "estimate: the head galleries run the length of the head "
+                         "(400 mm for the VIPER), at the VIPER's block length"),
+    }
+
+    def gallery_templates(self):
+        """MAIN_GAL_LEN and HEAD_GAL_LEN as formulas of BLOCK_LEN where the dimensions leave them at -1 [m]."""
+        values = {p: v for p, v, *_ in self.d.rows()}
+        for promets, (ratio, what, origin) in self._GALLERY_TEMPLATES.items():
+            if values[promets] == -1:
+                self.P(promets, ratio * self.S("BLOCK_LEN"), "m", what, origin)
 
     def materials(self):
         for m in mat.MATERIALS.values():
@@ -309,6 +330,7 @@ class _Builder:
         T("DECK_TH", _r("0.1") * B, "m", "block deck (and jacket floor) thickness: template 0.1 BORE")
         T("BLOCK_LEN", (N + _HALF) * S("BORE_SPACE"), "m",
           "block and head length: template (NUM_CYL + 1/2) BORE_SPACE (end walls, timing drive)")
+        self.gallery_templates()
         T("W_BLOCK_TOP", 2 * (S("R_JACKET") + S("JACKET_WALL_TH")), "m", "block width at the deck")
         T("COMP_HGT", _r("0.56") * S("PISTON_DEPTH"), "m", "piston compression height (pin to crown): "
           "template 0.56 PISTON_DEPTH (Mazda LF: 28.5 of 51.0 mm)")
@@ -904,6 +926,7 @@ def build_structure(graph: EngineGraph, dims: EngineDimensions, *, cylinders: st
     if graph.displacement is None:
         graph.displacement = b.name("V_SWEPT")
     _check_positive(graph, prefix)
+    _check_oil_fits(graph, prefix)
     return b.layout
 
 
@@ -922,6 +945,25 @@ def _check_positive(graph: EngineGraph, prefix: str) -> None:
                          + ["check the dimensions (a jacket shallower than the liner elements, a skirt "
                             "longer than the stroke allows ...) or the template formulas"],
                          location="build_structure")
+
+
+def _check_oil_fits(graph: EngineGraph, prefix: str) -> None:
+    """The sump oil OIL_VOL [m^3] must fit the oil pan, BLOCK_LEN x CC_WIDTH x PAN_DEPTH [m^3].
+
+    The sump oil depth H_SUMP_OIL = OIL_VOL / (BLOCK_LEN CC_WIDTH) sets the oil-wetted pan area (sump_oil
+    surface); at or above PAN_DEPTH the oil would stand in the crankcase, where the model has no wetted area
+    for it. The VIPER's 4.5 l fills 47 % of its 9.7 l pan.
+    """
+    from thermograph.graph.parameters import resolve
+    v = resolve(graph.parameters)
+    n = lambda name: v[prefix + name]  # noqa: E731
+    pan = n("BLOCK_LEN") * n("CC_WIDTH") * n("PAN_DEPTH")
+    if not n("H_SUMP_OIL") < n("PAN_DEPTH"):
+        raise GraphError(f"OIL_VOL = {n('OIL_VOL') * 1e3:.3g} l does not fit the oil pan: it holds BLOCK_LEN x "
+                         f"CC_WIDTH x PAN_DEPTH = {n('BLOCK_LEN'):.4g} x {n('CC_WIDTH'):.4g} x {n('PAN_DEPTH'):.4g} "
+                         f"m = {pan * 1e3:.3g} l (sump oil depth H_SUMP_OIL {n('H_SUMP_OIL'):.4g} m, pan depth "
+                         f"{n('PAN_DEPTH'):.4g} m); give a smaller OIL_VOL (in m^3, --set OIL_VOL=...)",
+                         location="OIL_VOL")
 
 
 __all__ = ["Layout", "SURFACE_KINDS", "build_structure"]

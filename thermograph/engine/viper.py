@@ -129,6 +129,19 @@ def visc_factor(Tk, n) -> sp.Expr:
 
 
 # ---------------------------------------------------------------------------------------------------- friction
+def add_cam_bearings(g: EngineGraph) -> sp.Symbol:
+    """``N_cam_bearings``, the camshaft bearing count n_b of the C_vb term (Eq. 3.29, 4.9), as a formula.
+
+    An inline engine's camshaft runs in one bearing beside each cylinder and one at each end, NUM_CYL + 1
+    per camshaft; ``NUM_CAMS`` (2 for DOHC, VT_CONFIG = 4; else 1: the structure's template) camshafts give
+    NUM_CAMS (NUM_CYL + 1): 10 for the VIPER (DOHC I4, two camshafts of five bearings), 5 for an SOHC I4
+    such as the Ford CVH. [-]
+    """
+    return g.parameter("N_cam_bearings", S("NUM_CAMS") * (S("NUM_CYL") + 1), "",
+                       "camshaft bearings: NUM_CAMS camshafts of NUM_CYL + 1 bearings each (one beside each "
+                       "cylinder and one at each end; 10 for the DOHC I4 VIPER)", "inline engine layout")
+
+
 def add_local_friction(g: EngineGraph, L, valvetrain_oil_node: str, big_end_node: str, pump_node: str) -> None:
     """The local-temperature friction model (Chapter 4), one row per term of physics.friction.FRICTION_TERMS."""
     P = g.parameter
@@ -137,7 +150,7 @@ def add_local_friction(g: EngineGraph, L, valvetrain_oil_node: str, big_end_node
       "is FMEP x N, so it vanishes when the engine stops", "choice: keeps 1 + 500/N finite")
     Nf = sp.Max(N, S("N_friction_min"))
     B, St, nc = S("BORE"), S("STROKE"), S("NUM_CYL")
-    P("N_cam_bearings", 10.0, "", "camshaft bearings (two camshafts, five each)", "DOHC I4 layout")
+    add_cam_bearings(g)
     P("frac_valvetrain_to_oil", 0.2, "", "share of valvetrain friction heat that goes to the oil", "thesis Section 4.2.3")
     nb, nv = S("NUM_BEARINGS"), S("NUM_VALVES")
     # multi mode: viscosity at the mean of the cylinders' elements, heat spread evenly over them; the
@@ -226,7 +239,8 @@ def add_viper_oil_circuit(g: EngineGraph, L) -> dict:
     P = g.parameter
     N, cp, rho = S("N"), S("cp_oil"), S("rho_oil")
     P_gal, mu_flow, m_main, m_be, m_head = add_oil_supply(g)
-    P("NUM_JETS", 4.0, "", "piston cooling jets", "thesis Section 5.2")
+    P("NUM_JETS", S("NUM_CYL"), "", "piston cooling jets: one per cylinder", "thesis Section 5.2 (one jet per "
+      "piston, four on the VIPER)")
     P("d_jet", 0.002, "m", "jet orifice diameter", "thesis Table 5.2")
     P("l_jet", 0.05, "m", "jet length", "thesis Table 5.2")
     P("eps_cooler", 0.2, "", "oil filter cooler effectiveness", "thesis Section 5.5")
@@ -245,7 +259,9 @@ def add_viper_oil_circuit(g: EngineGraph, L) -> dict:
                        ("head_gallery", "two head galleries"), ("valvetrain", "camshafts and valvetrain oil")):
         mean = name in ("front_gallery", "main_gallery", "head_gallery", "jets")
         g.stream(name, cp, film_temperature="mean" if mean else "outlet", group="oil", description=desc)
-    g.film("bearing_film", cp, "oil", "main bearing oil films, five bearings lumped (Eq. 5.16-5.17)")
+    multi = len(_each(L, "journal")) > 1
+    g.film("bearing_film", cp, "oil", "main bearing oil films, the NUM_BEARINGS bearings' films lumped in one"
+           + (" that exchanges heat with each bearing's shell and journal" if multi else "") + " (Eq. 5.16-5.17)")
 
     g.flow("suction", "sump", "pump", m_total)
     g.flow("to_cooler", "pump", "filter_cooler", m_total)
