@@ -282,11 +282,27 @@ def test_multi_cylinder_layout():
     amb = {n: _num(a, v4) for n, a in l4.surfaces["ambient"]}
     assert amb["head_intake_c1"] > amb["head_intake_c2"] and amb["head_intake_c4"] == amb["head_intake_c1"]
     assert amb["jacket_wall_c2"] == pytest.approx(2 * 0.096 * 0.095)  # two straight sides, 96 mm each
-    # the same engine either way: total mass and every kind of surface add up to the single-mode totals
+    # the same engine either way: total mass and every kind of surface add up to the single-mode totals, but
+    # for the end bulkheads' outer faces (the engine's end walls), which leave the crankcase mist: one face of
+    # the plates pi/2 (R2^2 - Rh^2) and of the cap pi/2 (Rc^2 - Rh^2), R2 = 2.02 x 52 mm, Rc = 1.06 x 52 mm,
+    # Rh = 26 + 1.38 mm: 0.016154 + 0.003595 = 0.019749 m^2 per end
+    face = math.pi / 2 * (0.10504 ** 2 - 0.02738 ** 2) + math.pi / 2 * (0.05512 ** 2 - 0.02738 ** 2)
+    assert face == pytest.approx(0.019749, abs=1e-6)
     assert v4["M_METAL"] == pytest.approx(v1["M_METAL"], rel=1e-12)
     for kind in l1.surfaces:
         assert sum(_num(a, v4) for _, a in l4.surfaces[kind]) == pytest.approx(
-            sum(_num(a, v1) for _, a in l1.surfaces[kind]), rel=1e-12), kind
+            sum(_num(a, v1) for _, a in l1.surfaces[kind]) - (2 * face if kind == "crankcase_mist" else 0),
+            rel=1e-12), kind
+    # the front one faces the timing cover across the chain case, the rear one is the block's rear face: it
+    # carries that part of the crankcase walls' ambient area (the engine's ambient area is unchanged, above)
+    assert {n for n, _ in l4.surfaces["timing_case"]} == {f"{p}_plate_{s}_b1" for p in ("outer", "inner")
+                                                          for s in ("intake", "exhaust")} | {"bearing_carrier_b1"}
+    assert sum(_num(a, v4) for _, a in l4.surfaces["timing_case"]) == pytest.approx(face, rel=1e-9)
+    assert sum(amb.get(n, 0) for n in g4.nodes if n.endswith("_b5")) == pytest.approx(face, rel=1e-9)
+    assert not any(n.endswith(("_b1", "_b2", "_b3", "_b4")) for n in amb)
+    mist = {n: _num(a, v4) for n, a in l4.surfaces["crankcase_mist"]}
+    for part in ("outer_plate_intake", "inner_plate_exhaust"):  # one face at the ends, both inboard
+        assert mist[f"{part}_b1"] == mist[f"{part}_b5"] == pytest.approx(mist[f"{part}_b3"] / 2, rel=1e-12)
 
 
 # --- names, prefix, options, errors ------------------------------------------------------

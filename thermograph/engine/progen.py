@@ -36,6 +36,10 @@ flow. Per-bearing elements likewise stand for all ``NUM_BEARINGS`` bearings.
 included. Inboard cylinders have no link to their neighbours (adiabatic faces,
 Section 3.2); the outboard slices carry the engine's end faces and are open to
 ambient there. The main bearing assembly is per bearing (suffix ``_b1`` ..);
+the end bulkheads are the engine's end walls: the first (timing end) looks with
+its outer face into the chain case onto the timing cover (surface kind
+``timing_case``), the last (flywheel end) is the rear face of the block, open to
+ambient; inboard bulkheads have the crankcase mist on both faces (:meth:`_Builder.bearing`);
 the crankcase walls, main gallery rail, oil pan, timing cover, cam carrier (the
 camshafts span the head), crankshaft and con-rods are shared (95 solids for the
 VIPER's 4 cylinders and 5 bearings, 3.4 times the single mode's 28). ``NUM_CYL`` and ``NUM_BEARINGS``
@@ -117,7 +121,7 @@ SURFACE_KINDS = {
     "coolant_block": "coolant", "coolant_head": "coolant", "ambient": "ambient",
     "crankcase_mist": "mist", "piston_underside": "jet", "valvetrain": "valvetrain",
     "sump_pan": "pan", "sump_oil": "sumpoil", "head_gallery": "headgal", "main_gallery": "maingal",
-    "main_bearing": "film",
+    "main_bearing": "film", "timing_case": "chain",
 }
 
 
@@ -154,7 +158,8 @@ class Layout:
         Eq. 5.11; not repeated in crankcase_mist), valvetrain (cam carrier wetted
         by the head oil), sump_pan (pan exterior), sump_oil (pan wetted by the sump
         oil), head_gallery, main_gallery (gallery bores, pi D L), main_bearing
-        (journal and shell faces of the film, pi D L each).
+        (journal and shell faces of the film, pi D L each), timing_case (multi mode
+        only: the outer faces of the front end bulkhead, facing the timing cover across the chain case).
     lengths
         Name -> parameter symbol [m]: main_gallery_length, main_gallery_diameter,
         head_gallery_length (one gallery), head_gallery_diameter,
@@ -772,8 +777,17 @@ class _Builder:
         self.role("cvh_gallery_wall", "crankcase_upper")
         self.role("head_gallery_wall", "cam_carrier")
         sf = self.surface
-        sf("ambient", "crankcase_upper", ends * S("H_CC_UPPER"))
-        sf("ambient", "crankcase_lower", ends * S("H_CC_LOWER"))
+        if single or int(self.d.num_bearings) < 2:
+            sf("ambient", "crankcase_upper", ends * S("H_CC_UPPER"))
+            sf("ambient", "crankcase_lower", ends * S("H_CC_LOWER"))
+        else:
+            # the rear end bulkhead (:meth:`bearing`, end="rear") is that part of the crankcase's rear wall and
+            # carries its ambient face: the walls keep the rest (the engine's ambient area is unchanged)
+            Rh, R2, Rc = S("R_HOUSING"), S("R_PLATE_OUTER"), S("R_CARRIER")
+            sf("ambient", "crankcase_upper", ends * S("H_CC_UPPER") - _PI / 2 * (R2 ** 2 - Rh ** 2),
+               "walls and ends, less the rear bulkhead's plates (their outer faces are its own ambient area)")
+            sf("ambient", "crankcase_lower", ends * S("H_CC_LOWER") - _PI / 2 * (Rc ** 2 - Rh ** 2),
+               "walls and ends, less the rear bearing cap (its outer face is its own ambient area)")
         sf("ambient", "cam_carrier", 2 * L * H + L * S("HEAD_WIDTH") + 2 * S("HEAD_WIDTH") * H,
            "sides, ends and (under the cam cover) top of the cam zone")
         sf("ambient", "timing_cover", S("CC_WIDTH") * S("H_FRONT"), "outer face of the front cover")
@@ -792,7 +806,24 @@ class _Builder:
         sf("head_gallery", "cam_carrier", S("NUM_HEAD_GAL") * _PI * S("HEAD_GAL_DIA") * S("HEAD_GAL_LEN"))
         return single
 
-    def bearing(self, sfx: str, m):
+    def bearing(self, sfx: str, m, end: str | None = None):
+        """A main bearing assembly (Section 5.6, Table 5.4): ``m`` bearings lumped (``NUM_BEARINGS`` in single mode).
+
+        ``end`` is None for an inboard bulkhead (multi mode) and for the representative bearing (single mode):
+        both faces of every support plate and of the cap look into the crankcase and are wetted by the mist
+        (Eq. 3.20). In multi mode the first and last bulkheads are the engine's end walls, and only their
+        inner faces are in the crankcase:
+
+        - ``"front"`` (bearing 1, timing end): the outer face of each plate and of the cap looks into the
+          chain case and across it onto the timing cover (surface kind ``timing_case``; the caller links it
+          to the timing cover);
+        - ``"rear"`` (bearing NUM_BEARINGS, flywheel end): the outer faces are the rear face of the block,
+          open to ambient (surface kind ``ambient``, 10 W/(m^2 K), Section 3.8), in place of the part of
+          the crankcase walls' rear end (:meth:`shared`) that the bulkhead is.
+
+        One face of a quarter-annulus plate is pi/4 (r_out^2 - r_in^2), of the half-annulus cap
+        pi/2 (R_CARRIER^2 - R_HOUSING^2) [m^2].
+        """
         S = self.S
         W, Rh, R1, R2, Rc = S("W_BULKHEAD"), S("R_HOUSING"), S("R_PLATE_INNER"), S("R_PLATE_OUTER"), S("R_CARRIER")
         D, Lb = S("BRG_DIA"), S("BRG_LEN")
@@ -832,13 +863,29 @@ class _Builder:
         self.conduct(f"journal{sfx}", "crankshaft", m * 2 * _PI / 4 * D ** 2, Lb / 4, S("WEB_TH") / 2, kj, kj,
                      "journal into the webs on both sides")
         sf = self.surface
-        for side in ("intake", "exhaust"):
-            sf("crankcase_mist", f"outer_plate_{side}{sfx}", m * 2 * _PI / 4 * (R2 ** 2 - R1 ** 2),
-               "both faces of the plate")
-            sf("crankcase_mist", f"inner_plate_{side}{sfx}", m * 2 * _PI / 4 * (R1 ** 2 - Rh ** 2),
-               "both faces of the plate")
-        sf("crankcase_mist", f"bearing_carrier{sfx}", m * (2 * _PI / 2 * (Rc ** 2 - Rh ** 2) + _PI * Rc * W),
-           "faces and underside of the cap")
+        if end is None:  # an inboard bulkhead (or the representative one): crankcase on both sides
+            for side in ("intake", "exhaust"):
+                sf("crankcase_mist", f"outer_plate_{side}{sfx}", m * 2 * _PI / 4 * (R2 ** 2 - R1 ** 2),
+                   "both faces of the plate")
+                sf("crankcase_mist", f"inner_plate_{side}{sfx}", m * 2 * _PI / 4 * (R1 ** 2 - Rh ** 2),
+                   "both faces of the plate")
+            sf("crankcase_mist", f"bearing_carrier{sfx}", m * (2 * _PI / 2 * (Rc ** 2 - Rh ** 2) + _PI * Rc * W),
+               "faces and underside of the cap")
+        else:  # an end bulkhead: its inner face to the crankcase mist, its outer face out of the crankcase
+            kind, what = (("timing_case", "outer face in the chain case, facing the timing cover") if end == "front"
+                          else ("ambient", "outer face: the rear face of the block (flywheel side)"))
+            for side in ("intake", "exhaust"):
+                for plate, r_out, r_in in (("outer", R2, R1), ("inner", R1, Rh)):
+                    node = f"{plate}_plate_{side}{sfx}"
+                    face = self.Q(f"A_face_{node}", m * _PI / 4 * (r_out ** 2 - r_in ** 2), "m^2",
+                                  f"one face of {self.node(node)}")
+                    sf("crankcase_mist", node, face, "inner face of the end bulkhead's plate")
+                    sf(kind, node, face, what)
+            face = self.Q(f"A_face_bearing_carrier{sfx}", m * _PI / 2 * (Rc ** 2 - Rh ** 2), "m^2",
+                          f"one face of {self.node('bearing_carrier' + sfx)}")
+            sf("crankcase_mist", f"bearing_carrier{sfx}", face + m * _PI * Rc * W,
+               "inner face and underside of the end cap")
+            sf(kind, f"bearing_carrier{sfx}", face, what)
         sf("main_bearing", f"bearing_shell{sfx}", m * _PI * D * Lb, "shell face of the oil film")
         sf("main_bearing", f"journal{sfx}", m * _PI * D * Lb, "journal face of the oil film")
 
@@ -920,8 +967,9 @@ def build_structure(graph: EngineGraph, dims: EngineDimensions, *, cylinders: st
     if single:
         b.bearing("", b.S("NUM_BEARINGS"))
     else:
-        for j in range(1, int(dims.num_bearings) + 1):
-            b.bearing(f"_b{j}", sp.Integer(1))
+        nb = int(dims.num_bearings)
+        for j in range(1, nb + 1):
+            b.bearing(f"_b{j}", sp.Integer(1), "front" if j == 1 else "rear" if j == nb else None)
     b.finish()
     if graph.displacement is None:
         graph.displacement = b.name("V_SWEPT")

@@ -296,6 +296,12 @@ def add_viper_oil_circuit(g: EngineGraph, L) -> dict:
         g.convection(f"mist_{node}", node, "crankcase_mist", area=area, h=S("h_mist"), group="oil")
     for node, area in L.surfaces["sump_oil"]:
         g.convection(f"sump_oil_{node}", "sump", node, area=area, h=S("h_oil_pan"), group="oil")
+    if L.surfaces.get("timing_case"):  # multi mode: the front end bulkhead's outer faces (progen _Builder.bearing)
+        P("h_chain_case", S("h_mist") / 2, "W/(m^2 K)", "front end bulkhead to the timing cover across the "
+          "oil-splashed chain case: two mist films in series (Eq. 3.20), 1/(1/h_mist + 1/h_mist)", "thesis Eq. 3.20")
+        for node, area in L.surfaces["timing_case"]:
+            g.convection(f"chain_case_{node}", node, L.nodes["timing_cover"], area=area, h=S("h_chain_case"),
+                         group="structure")
     for role, name in (("bearing_shell", "film_to_shell"), ("journal", "film_to_journal")):
         metal = _each(L, role)  # one lumped element, or one per main bearing (multi mode)
         for n in metal:
