@@ -6,9 +6,13 @@ graph rows, which is the point (two circuits are two graphs, not two code paths)
 - no piston cooling jets; pistons splash-lubricated in series after the bearings, with the 50 W/(m^2 K)
   underside term of Section 3.7;
 - the gallery runs in the crankcase walls (it loses heat to the lagging crankcase metal, Section 5.3) and the
-  head feed leaves before the bearings;
+  head feed leaves the main oil flow before that gallery, at the pump outlet (Section 5.3: "the feed to the
+  head leaves the main oil flow before the main gallery in the CVH engine"), so the head oil misses the
+  gallery's heat exchange;
 - the oil cooler is the last node before the sump, effectiveness 0.4 (Section 3.7, Eq. 3.21);
-- bearings heat their oil with a fixed 20 % of their friction (Eq. 3.19), the rest goes to the structure;
+- bearings heat their oil with a fixed 20 % of their friction (Eq. 3.19), the rest goes to the structure,
+  half to the shell and half to the journal; both meet the bearing oil across the film resistance of Eq. 5.17
+  (0.035 K/W per bearing), as the oil runs between them;
 - friction: the legacy bulk-oil model (Eq. 3.27-3.32): the original PNH constants (Table 4.1 "Original"),
   1 + 1000/N, auxiliary Eq. 3.30, and the whole total scaled by (mu_bulk/mu_0)^0.24 at the sump oil
   temperature. The ring gas-loading term of Eq. 3.28 needs the intake pressure, which the fuel loop computes
@@ -27,7 +31,20 @@ from thermograph.physics.registry import call
 
 
 def add_cvh_oil_circuit(g: EngineGraph, L) -> None:
-    """The CVH circuit (Figure 5.1): sump -> pump -> crankcase gallery -> bearings -> pistons -> mist -> cooler."""
+    """The CVH circuit (Figure 5.1): sump -> pump -> crankcase gallery -> bearings -> pistons -> mist -> cooler.
+
+    The head feed branches at the pump outlet, before the crankcase gallery (Section 5.3), and runs head
+    gallery -> valvetrain -> sump; the gallery (Eq. 3.17-3.18) carries only the block's flow m_main + m_be.
+
+    The bearing oil (a stream, Eq. 3.19) exchanges heat with the bearing shell and with the journal, each
+    through ``R_film_metal / NUM_BEARINGS`` [K/W] (0.035 K/W per bearing, Eq. 5.17). Section 3.7 has the
+    oil take a fixed 20 % of the bearing friction and says nothing of metal-to-oil exchange at the
+    bearings; Section 5.6 has the film's heat "distributed equally around the bearing to the two
+    elements", shell and journal. With a link to the shell only, the journal, given 40 % of the bearing
+    friction (add_bulk_friction), reached the oil only through the crankshaft and its mist, and ran
+    13.5 K above the bearing oil (116.0 vs 102.5 degC at the end of a 2000 rev/min, 30 N m warm-up from
+    20 degC); the oil runs between the two surfaces, so both get the link.
+    """
     P, sig = g.parameter, g.signal
     cp, rho = S("cp_oil"), S("rho_oil")
     _, _, m_main, m_be, m_head = add_oil_supply(g)
@@ -46,13 +63,13 @@ def add_cvh_oil_circuit(g: EngineGraph, L) -> None:
                              ("head_gallery", True, "head gallery"), ("valvetrain", False, "valvetrain oil")):
         g.stream(name, cp, film_temperature="mean" if mean else "outlet", group="oil", description=desc)
     g.flow("suction", "sump", "pump", m_total)
-    g.flow("to_gallery", "pump", "crankcase_gallery", m_total)
+    g.flow("to_gallery", "pump", "crankcase_gallery", m_block)
     g.flow("bearing_feed", "crankcase_gallery", "bearings", m_block)
     g.flow("to_pistons", "bearings", "piston_splash", m_block)
     g.flow("to_mist", "piston_splash", "crankcase_mist", m_block)
     g.flow("to_cooler", "crankcase_mist", "oil_cooler_out", m_block)
     g.flow("block_return", "oil_cooler_out", "sump", m_block)
-    g.flow("head_feed", "crankcase_gallery", "head_gallery", m_head)
+    g.flow("head_feed", "pump", "head_gallery", m_head)  # before the gallery (Section 5.3)
     g.flow("to_valvetrain", "head_gallery", "valvetrain", m_head)
     g.flow("head_drain", "valvetrain", "sump", m_head)
     Dm, Lm = L.lengths["main_gallery_diameter"], L.lengths["main_gallery_length"]
@@ -70,9 +87,12 @@ def add_cvh_oil_circuit(g: EngineGraph, L) -> None:
         g.convection(f"mist_{node}", node, "crankcase_mist", area=area, h=S("h_mist"), group="oil")
     for node, area in L.surfaces["sump_oil"]:
         g.convection(f"sump_oil_{node}", "sump", node, area=area, h=S("h_oil_pan"), group="oil")
-    # bearing shells exchange heat with the bearing oil at the film resistance (no film model in the CVH circuit)
-    P("R_film_metal", 0.035, "K/W", "oil-to-shell resistance per bearing", "thesis Eq. 5.17")
+    # shells and journals exchange heat with the bearing oil at the film resistance (no film model in the CVH
+    # circuit: the oil takes its fixed 20 % of the friction, Eq. 3.19, and meets both surfaces it runs between)
+    P("R_film_metal", 0.035, "K/W", "oil-to-shell and oil-to-journal resistance per bearing", "thesis Eq. 5.17")
     g.resistance("bearing_oil_shell", "bearings", L.nodes["bearing_shell"], S("R_film_metal") / S("NUM_BEARINGS"),
+                 group="oil")
+    g.resistance("bearing_oil_journal", "bearings", L.nodes["journal"], S("R_film_metal") / S("NUM_BEARINGS"),
                  group="oil")
     g.exchanger("oil_cooler", "oil_cooler_out", "coolant", S("eps_cooler"), mdot_b=S("m_coolant_cooler_flow"),
                 group="oil")
