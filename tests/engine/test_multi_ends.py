@@ -12,13 +12,13 @@ from thermograph.engine.cycles import get_cycle
 from thermograph.engine.generate import generate
 from thermograph.simulate import Schedule, simulate
 
-PARTS = ("outer_plate_intake", "inner_plate_exhaust", "bearing_carrier", "bearing_shell")
+PARTS = ("outer_plate_intake", "inner_plate_exhaust", "bearing_carrier", "bearing_shell", "journal", "bearing_film")
 
 
 def _warmup(graph):
     sched = Schedule.from_cycle(get_cycle("fixed:2000:30:1200"))
     sched.signals["T_amb"] = 293.15
-    return simulate(compile_graph(graph), sched, start=293.15).final_temperatures()
+    return simulate(compile_graph(graph), sched, start=293.15)
 
 
 @pytest.fixture(scope="module")
@@ -26,8 +26,14 @@ def multi():
     return generate("viper", {"NUM_CYL": 4}, cylinders="multi")[0]
 
 
-def test_end_bearings_run_cooler_than_the_inboard_ones(multi):
-    T = _warmup(multi)
+@pytest.fixture(scope="module")
+def warm(multi):
+    return _warmup(multi)
+
+
+def test_end_bearings_run_cooler_than_the_inboard_ones(warm):
+    r = warm
+    T = r.final_temperatures()
     for p in PARTS:
         inner = [T[f"{p}_b{j}"] for j in (2, 3, 4)]
         # inboard bulkheads see the same crankcase, mist and film: identical by symmetry
@@ -36,14 +42,37 @@ def test_end_bearings_run_cooler_than_the_inboard_ones(multi):
         assert T[f"{p}_b5"] < inner[0] and T[f"{p}_b1"] < inner[0], p
     # the outer support plates, largest faces (pi/4 (R2^2 - R1^2) each), show it most
     assert T["outer_plate_intake_b3"] - T["outer_plate_intake_b5"] > 0.3
+    # each film's friction follows its own temperature (Eq. 4.5, viscosity ratio to the power 1): cooler, more
+    fmep = {j: float(r.observables[f"FMEP:main_bearings_b{j}"][-1]) for j in (1, 3, 5)}
+    assert fmep[5] > fmep[3] and fmep[1] > fmep[3]
 
 
-def test_the_outer_faces_cool_the_end_bearings(multi):
+def test_the_outer_faces_cool_the_end_bearings(multi, warm):
     # with the outer faces adiabatic (no ambient, no chain-case exchange) the end bulkheads differ from the
     # inboard ones only by the mist-wetted face they do not have (the mist is warmer than the bulkheads in a
     # warm-up, so that alone leaves them a little cooler); the outer faces' exchange cools them further
-    T = _warmup(multi)
-    T0 = _warmup(multi.with_parameters(h_ambient=0.0, h_chain_case=0.0))
+    T = warm.final_temperatures()
+    T0 = _warmup(multi.with_parameters(h_ambient=0.0, h_chain_case=0.0)).final_temperatures()
     for p in ("outer_plate_intake", "inner_plate_exhaust", "bearing_carrier"):
         for end in ("b1", "b5"):
             assert T[f"{p}_b3"] - T[f"{p}_{end}"] > T0[f"{p}_b3"] - T0[f"{p}_{end}"], (p, end)
+
+
+def test_one_film_per_bearing_adds_up_to_the_lumped_film(multi):
+    import sympy as sp
+    from thermograph.engine.viper import viper_engine
+    single = viper_engine()
+    films = [f"bearing_film_b{j}" for j in range(1, 6)]
+    assert all(multi.nodes[f].kind == "film" for f in films) and "bearing_film" not in multi.nodes
+    # each bearing 1/5 of the C_cb term (linear in n_b, Eq. 4.5) at its own film: at one film temperature
+    # the five rows are the lumped row (NUM_BEARINGS = 5 is structural in multi mode)
+    T = sp.Symbol("T_bearing_film", real=True)
+    same = {sp.Symbol(f"T_{f}", real=True): T for f in films} | {sp.Symbol("NUM_BEARINGS", real=True): 5}
+    total = sp.Add(*[multi.frictions[f"main_bearings_b{j}"].fmep for j in range(1, 6)]).subs(same)
+    assert sp.simplify(total - single.frictions["main_bearings"].fmep.subs(same)) == 0
+    for j, f in enumerate(films, start=1):
+        assert multi.frictions[f"main_bearings_b{j}"].heat_to == {f: 1}
+        assert multi.links[f"film_to_journal_journal_b{j}"].a == f
+    # the oil: every film fed a fifth of the main-bearing and big-end flows from the main gallery
+    feed = sp.Add(*[multi.flows[f"main_bearing_feed_b{j}"].mdot for j in range(1, 6)])
+    assert sp.simplify((feed - single.flows["main_bearing_feed"].mdot).subs(same)) == 0

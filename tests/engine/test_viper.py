@@ -89,8 +89,11 @@ def test_multi_cylinder_engine_matches_the_single_cylinder_one(warmup):
     sched.signals["T_amb"] = 293.15
     r = simulate(multi, sched, start=293.15)
     assert r.guard.closure_relative < 1e-6
-    for name in ("T:coolant", "T:sump", "T:bearing_film"):
+    for name in ("T:coolant", "T:sump"):
         assert float(r.observables[name][-1]) == pytest.approx(float(warmup.observables[name][-1]), abs=1.0), name
+    # one film per main bearing in multi mode (each fed 1/5 of the oil): their mean is the lumped film's
+    films = [float(r.observables[f"T:bearing_film_b{j}"][-1]) for j in range(1, 6)]
+    assert float(np.mean(films)) == pytest.approx(float(warmup.observables["T:bearing_film"][-1]), abs=1.0)
     liners = [float(r.observables[f"T:liner_mid_c{i}"][-1]) for i in range(1, 5)]
     assert float(np.mean(liners)) == pytest.approx(float(warmup.observables["T:liner_mid"][-1]), abs=1.5)
     for group in ("rubbing", "total"):

@@ -6,8 +6,9 @@ thesis's sub-models put on it (Chapter 3-6):
 
 - oil (Ford 913c, Vogel, Table 4.4) and the VIPER oil circuit of Sections 5.2-5.3:
   sump -> pump -> filter/cooler (effectiveness 0.2, Eq. 5.15) -> front gallery ->
-  main gallery beside the coolant jacket (Eq. 3.17-3.18) -> five main bearing films
-  (Eq. 5.16-5.17) -> big ends (Eq. 3.19); piston cooling jets from the main gallery in
+  main gallery beside the coolant jacket (Eq. 3.17-3.18) -> the main bearing films
+  (Eq. 5.16-5.17; one lumped film in single mode, one per bearing fed 1/NUM_BEARINGS of
+  the oil in multi mode) -> big ends (Eq. 3.19); piston cooling jets from the main gallery in
   parallel (Eq. 5.7-5.11); head feed from mid-gallery -> head galleries -> camshafts
   and splash-lubricated valvetrain -> sump; crankcase mist at 50 W/(m^2 K) to liner
   and crankcase walls (Eq. 3.20) -> sump (Eq. 5.1); flows split by the Martin
@@ -77,6 +78,13 @@ def _spread(L, shares: dict) -> dict:
     return out
 
 
+def bearing_films(L) -> list[str]:
+    """The main bearing film nodes: ``["bearing_film"]`` (all bearings lumped: single mode, Eq. 5.16-5.17) or
+    ``bearing_film_b1`` .. one per main bearing when the structure has one assembly per bearing (multi mode)."""
+    n = len(_each(L, "journal"))
+    return ["bearing_film"] if n == 1 else [f"bearing_film_b{j}" for j in range(1, n + 1)]
+
+
 def _area_sum(surfaces) -> sp.Expr:
     return sp.Add(*[a for _, a in surfaces])
 
@@ -142,8 +150,17 @@ def add_cam_bearings(g: EngineGraph) -> sp.Symbol:
                        "cylinder and one at each end; 10 for the DOHC I4 VIPER)", "inline engine layout")
 
 
-def add_local_friction(g: EngineGraph, L, valvetrain_oil_node: str, big_end_node: str, pump_node: str) -> None:
-    """The local-temperature friction model (Chapter 4), one row per term of physics.friction.FRICTION_TERMS."""
+def add_local_friction(g: EngineGraph, L, valvetrain_oil_node: str, big_end_node: str, pump_node: str,
+                       films: list[str] | None = None) -> None:
+    """The local-temperature friction model (Chapter 4), one row per term of physics.friction.FRICTION_TERMS.
+
+    ``films`` are the main bearing film nodes: ``["bearing_film"]`` (all bearings lumped, single mode) or one
+    per bearing (multi mode). With one per bearing the main-bearing term is a row per bearing
+    (``main_bearings_b1`` ..), each 1/NUM_BEARINGS of Eq. 4.5's C_cb term (linear in n_b) at its own film's
+    viscosity and heating its own film; the turbulent dissipation (no viscosity) is shared evenly among the
+    films; the big ends, fed through the crank drillings from every main bearing, take their viscosity at
+    the films' mean temperature.
+    """
     P = g.parameter
     N = S("N")
     P("N_friction_min", 300.0, "rev/min", "lowest speed at which the friction correlations are evaluated; the power "
@@ -160,21 +177,26 @@ def add_local_friction(g: EngineGraph, L, valvetrain_oil_node: str, big_end_node
                         "liner_bottom": sp.Rational(1, 5)})
     vt_oil = S("frac_valvetrain_to_oil")
     vt_heat = {valvetrain_oil_node: vt_oil, **_spread(L, {"cam_carrier": 1 - vt_oil})}
-    film, Tl, Ts = "bearing_film", _mean_T(L, "liner_mid"), T("sump")
+    films = films or ["bearing_film"]
+    film, Tl, Ts = films[0], _mean_T(L, "liner_mid"), T("sump")
+    T_film = T(film) if len(films) == 1 else sp.Add(*[T(f) for f in films]) / len(films)
+    to_films = {f: (1 if len(films) == 1 else sp.Rational(1, len(films))) for f in films}
     liner_mid, head_intake = _each(L, "liner_mid")[0], _each(L, "head_intake")[0]
     terms = [
         ("crank_seals", "crankshaft", call("crankshaft_seal_fmep", S("BRG_DIA"), B, St, nc), None,
          _spread(L, {"crankcase_lower": 1}), "boundary"),
-        ("main_bearings", "crankshaft", call("crankshaft_main_bearing_fmep", Nf, S("BRG_DIA"), S("BRG_LEN"), nb, B, St, nc)
-         * visc_factor(T(film), 1), film, {film: 1}, "hydrodynamic"),
+        *[(name, "crankshaft", call("crankshaft_main_bearing_fmep", Nf, S("BRG_DIA"), S("BRG_LEN"), nb, B, St, nc)
+           * share * visc_factor(T(f), 1), f, {f: 1}, "hydrodynamic")
+          for name, f, share in ([("main_bearings", film, 1)] if len(films) == 1 else
+                                 [(f"main_bearings_b{j}", f, 1 / nb) for j, f in enumerate(films, start=1)])],
         ("turbulent_dissipation", "crankshaft", call("crankshaft_turbulent_dissipation_fmep", Nf, S("BRG_DIA"), nb, nc),
-         None, {film: 1}, "turbulent"),
+         None, to_films, "turbulent"),
         ("piston_skirt", "reciprocating", call("piston_skirt_fmep", Nf, B, St) * visc_factor(Tl, sp.Rational(1, 2)),
          liner_mid, liner, "hydrodynamic"),
         ("piston_rings", "reciprocating", call("piston_ring_fmep", Nf, B) * visc_factor(Tl, sp.Rational(1, 2)),
          liner_mid, liner, "hydrodynamic"),
         ("big_ends", "reciprocating", call("big_end_bearing_fmep", Nf, S("CRANKPIN_DIA"), S("CRANKPIN_LEN"), nc, B, St, nc)
-         * visc_factor(T(film), 1), film, {big_end_node: 1}, "hydrodynamic"),
+         * visc_factor(T_film, 1), film, {big_end_node: 1}, "hydrodynamic"),
         ("cam_seals", "valvetrain", call("camshaft_seal_fmep"), None, vt_heat, "boundary"),
         ("cam_bearings", "valvetrain", call("cam_bearing_fmep", Nf, S("N_cam_bearings"), B, St, nc)
          * visc_factor(T_head, 1), head_intake, vt_heat, "hydrodynamic"),
@@ -259,17 +281,27 @@ def add_viper_oil_circuit(g: EngineGraph, L) -> dict:
                        ("head_gallery", "two head galleries"), ("valvetrain", "camshafts and valvetrain oil")):
         mean = name in ("front_gallery", "main_gallery", "head_gallery", "jets")
         g.stream(name, cp, film_temperature="mean" if mean else "outlet", group="oil", description=desc)
-    multi = len(_each(L, "journal")) > 1
-    g.film("bearing_film", cp, "oil", "main bearing oil films, the NUM_BEARINGS bearings' films lumped in one"
-           + (" that exchanges heat with each bearing's shell and journal" if multi else "") + " (Eq. 5.16-5.17)")
+    films = bearing_films(L)
+    if len(films) == 1:
+        g.film("bearing_film", cp, "oil", "main bearing oil films, the NUM_BEARINGS bearings' films lumped in one "
+               "(Eq. 5.16-5.17)")
+    for j, film in enumerate(films if len(films) > 1 else [], start=1):
+        g.film(film, cp, "oil", f"oil film of main bearing {j}, fed 1/NUM_BEARINGS of the main-bearing and big-end "
+               f"oil (Eq. 5.16-5.17)")
 
     g.flow("suction", "sump", "pump", m_total)
     g.flow("to_cooler", "pump", "filter_cooler", m_total)
     g.flow("to_front_gallery", "filter_cooler", "front_gallery", m_total)
     g.flow("to_main_gallery", "front_gallery", "main_gallery", m_total)
-    g.flow("main_bearing_feed", "main_gallery", "bearing_film", m_main + m_be)
-    g.flow("crank_drillings", "bearing_film", "big_end_oil", m_be)
-    g.flow("main_bearing_drain", "bearing_film", "crankcase_mist", m_main)
+    if len(films) == 1:
+        g.flow("main_bearing_feed", "main_gallery", "bearing_film", m_main + m_be)
+        g.flow("crank_drillings", "bearing_film", "big_end_oil", m_be)
+        g.flow("main_bearing_drain", "bearing_film", "crankcase_mist", m_main)
+    else:  # multi mode: five feeds from the main gallery (Section 5.2), each bearing its share
+        for j, film in enumerate(films, start=1):
+            g.flow(f"main_bearing_feed_b{j}", "main_gallery", film, (m_main + m_be) / nb)
+            g.flow(f"crank_drillings_b{j}", film, "big_end_oil", m_be / nb)
+            g.flow(f"main_bearing_drain_b{j}", film, "crankcase_mist", m_main / nb)
     g.flow("big_end_drain", "big_end_oil", "crankcase_mist", m_be)
     g.flow("jet_feed", "main_gallery", "jets", m_jet)
     g.flow("jet_drain", "jets", "crankcase_mist", m_jet)
@@ -303,9 +335,9 @@ def add_viper_oil_circuit(g: EngineGraph, L) -> dict:
             g.convection(f"chain_case_{node}", node, L.nodes["timing_cover"], area=area, h=S("h_chain_case"),
                          group="structure")
     for role, name in (("bearing_shell", "film_to_shell"), ("journal", "film_to_journal")):
-        metal = _each(L, role)  # one lumped element, or one per main bearing (multi mode)
-        for n in metal:
-            g.resistance(name if len(metal) == 1 else f"{name}_{n}", "bearing_film", n,
+        metal = _each(L, role)  # one lumped element, or one per main bearing (multi mode), each with its film
+        for n, film in zip(metal, films):
+            g.resistance(name if len(metal) == 1 else f"{name}_{n}", film, n,
                          S("R_film_metal") / nb * len(metal), group="oil")
     g.exchanger("oil_cooler", "filter_cooler", "coolant", S("eps_cooler"), mdot_b=S("m_coolant_cooler_flow"),
                 group="oil")
@@ -318,7 +350,7 @@ def add_viper_oil_circuit(g: EngineGraph, L) -> dict:
                                 S("cp_oil") * mu_j / S("k_oil")), "W/(m^2 K)")
     for node, area in L.surfaces["piston_underside"]:
         g.convection(f"jet_cooling_{node}", node, "jets", area=area, h=h_jet, group="oil")
-    return {"valvetrain": "valvetrain", "big_ends": "big_end_oil", "pump": "pump"}
+    return {"valvetrain": "valvetrain", "big_ends": "big_end_oil", "pump": "pump", "films": films}
 
 
 # ---------------------------------------------------------------------------------------------------- coolant
@@ -468,7 +500,7 @@ def viper_engine(dims=None, cylinders: str = "single") -> EngineGraph:
     add_oil(g)
     names = add_viper_oil_circuit(g, L)
     add_cooling(g, L)
-    add_local_friction(g, L, names["valvetrain"], names["big_ends"], names["pump"])
+    add_local_friction(g, L, names["valvetrain"], names["big_ends"], names["pump"], names["films"])
     add_combustion(g, L)
     g.source("oil_heater", S("P_oil_heater"), "sump", "oil", "supplementary sump heater (oil-heating study)")
     g.metadata["operating"] = {"cycle": "anedc", "start": "cold", "ambient_degC": 25.0,
