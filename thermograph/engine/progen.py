@@ -40,6 +40,12 @@ the end bulkheads are the engine's end walls: the first (timing end) looks with
 its outer face into the chain case onto the timing cover (surface kind
 ``timing_case``), the last (flywheel end) is the rear face of the block, open to
 ambient; inboard bulkheads have the crankcase mist on both faces (:meth:`_Builder.bearing`);
+the outboard cylinders run cooler than the inboard ones mainly because their
+slices hold more coolant-wetted area (the jacket wraps round the end bores,
+BORE_SPACE + pi R_CYL_OUT against 2 BORE_SPACE, and the slice of length
+L_SLICE_END takes its share of the end walls: 0.097 against 0.078 m^2 for the
+VIPER); their end faces add 0.3 W/K to ambient, a few thousandths of the jacket's
+conductance, so a separate end-wall element would change little;
 the crankcase walls, main gallery rail, oil pan, timing cover, cam carrier (the
 camshafts span the head), crankshaft and con-rods are shared (95 solids for the
 VIPER's 4 cylinders and 5 bearings, 3.4 times the single mode's 28). ``NUM_CYL`` and ``NUM_BEARINGS``
