@@ -163,3 +163,15 @@ def test_an_effect_already_in_the_engine_is_not_a_candidate_again():
     assert "sump_mass" not in [e.key for e, _ in ok] and "sump_mass" in skipped2
     # the base engine still has it as a candidate
     assert "sump_mass" in [e.key for e, _ in effects.combined(g)[1]]
+
+
+def test_the_re_tune_keeps_an_efficiency_at_most_one():
+    # the calibration test re-tunes every parameter by +-25 %: a combustion efficiency of 0.98 goes to 0.735 ...
+    # 1.0, never 1.225 (README walk-through: 'eta_c +25 %' had been a re-tune's largest move)
+    from thermograph.validate.localise import calibration_candidates
+    g = demo_engine()
+    g.parameter("eta_c", 0.98, "", "combustion efficiency")
+    g.parameter("h_other", 0.98, "W/(m^2 K)", "a coefficient that happens to be below 1")
+    cands = {c.name: c.params[0] for c in calibration_candidates(compile_graph(g))}
+    assert (cands["eta_c"].lower, cands["eta_c"].upper) == pytest.approx((0.735, 1.0))
+    assert (cands["h_other"].lower, cands["h_other"].upper) == pytest.approx((0.735, 1.225))

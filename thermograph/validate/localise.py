@@ -175,17 +175,28 @@ def nodal_residuals(cmp, data) -> dict:
     return out
 
 
-class CalibrationParameter(Candidate):
-    """One existing base parameter re-tuned within +-25 % of its value (for the calibration test)."""
+def _at_most_one(name: str, unit: str, description: str) -> bool:
+    """An efficiency or effectiveness (eta_c, eps_cooler): a dimensionless ratio that cannot pass 1."""
+    words = description.lower()
+    return unit in ("", "-") and (name.startswith(("eta_", "eps_")) or "efficiency" in words
+                                  or "effectiveness" in words)
 
-    def __init__(self, name: str, value: float):
+
+class CalibrationParameter(Candidate):
+    """One existing base parameter re-tuned within +-25 % of its value (for the calibration test), an efficiency
+    or effectiveness no higher than 1 (eta_c 0.98 would otherwise be tried at 1.225)."""
+
+    def __init__(self, name: str, value: float, capped: bool = False):
         self.key = f"calibrate:{name}"
         self.title = f"re-tune {name}"
         self.kind = "calibration"
         self.name = name
         self.value = value
         span = abs(value)
-        self.params = (EffectParameter(name, value, value + CAL_LO * span, value + CAL_HI * span, "",
+        upper = value + CAL_HI * span
+        if capped and 0 < value <= 1:
+            upper = min(upper, 1.0)
+        self.params = (EffectParameter(name, value, value + CAL_LO * span, upper, "",
                                        f"existing parameter {name}", step=1e-3 * span),)
 
     def variant(self, theta):
@@ -201,7 +212,8 @@ def calibration_candidates(model, exclude=()) -> list[CalibrationParameter]:
             continue
         v = model.parameter(name)
         if v != 0 and math.isfinite(v) and not (float(v).is_integer() and abs(v) < 100):  # counts are not tuned
-            out.append(CalibrationParameter(name, v))
+            p = model.graph.parameters.get(name)
+            out.append(CalibrationParameter(name, v, p is not None and _at_most_one(name, p.unit, p.description)))
     return out
 
 
