@@ -278,7 +278,7 @@ def cmd_diagnose(args) -> int:
     # --force overwrites an existing patched workbook (never the input: run_diagnose refuses that)
     return run_diagnose(load_graph(args.workbook), args.workbook, args.measurements, args.out, args.apply,
                         args.cycle, args.start, args.quiet, force=args.force,
-                        scheduler="serial" if args.serial else (args.scheduler or "local"), n_workers=args.workers,
+                        scheduler=_scheduler(args), n_workers=args.workers,
                         ignore_unknown=args.ignore_unknown, fuel_density=args.fuel_density)
 
 
@@ -358,13 +358,13 @@ def cmd_sweep(args) -> int:
         raise ThermographError("a sweep starts cold or from a temperature in degC (--start), not hot")
     vary = parse_varies(args.vary)
     validate_values(graph, vary)
-    scheduler = "serial" if args.serial else args.scheduler
+    scheduler = _scheduler(args)
     if not args.quiet:
         n = 1
         for v in vary.values():
             n *= len(v)
         print(f"thermograph: sweeping {n} variants of {graph.name} over {cycle.name} "
-              f"({scheduler or 'local Dask cluster'}) ...", file=sys.stderr)
+              f"({'local Dask cluster' if scheduler == 'local' else scheduler}) ...", file=sys.stderr)
     out = _out_folder(args.out, ("sweep.csv", "sweep.json"), (args.workbook, args.cycle or op.get("cycle")))
     res = sweep(model, vary, sched, start=T_start, scheduler=scheduler, n_workers=args.workers)
     from thermograph.report.files import atomic_write_text, staged_outputs
@@ -488,6 +488,22 @@ def build_parser() -> argparse.ArgumentParser:
 #: ``simulate``'s methods, written out so that building the parser does not import scipy (0.4 s for
 #: every command); tests/cli checks them against thermograph.simulate.run.METHODS.
 RUN_METHODS = ("ROS34PW2", "BDF", "Radau", "LSODA")
+
+
+def _scheduler(args) -> str | None:
+    """Where the batches run: --serial, --scheduler ADDRESS, else a local Dask cluster, or (Dask not installed,
+    an install without the [dask] extra) here, one batch after the other, with a note saying so."""
+    if args.serial:
+        return "serial"
+    if args.scheduler:
+        return args.scheduler  # asked for: an error if Dask is missing
+    import importlib.util
+    if importlib.util.find_spec("distributed") is None:
+        if not args.quiet:
+            print("thermograph: Dask is not installed (pip install 'thermograph[dask]' for a local cluster): "
+                  "running the batches here, one after the other", file=sys.stderr)
+        return "serial"
+    return "local"
 
 
 def _dask_options(p) -> None:

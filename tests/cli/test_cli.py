@@ -196,3 +196,24 @@ def test_run_warns_beyond_the_engines_rated_range(tmp_path, capsys):
     assert any("beyond the engine's rated 340 N m" in n for n in s["notes"])
     assert main(["run", "viper", "--cycle", "fixed:2000:30:30", "--out", str(tmp_path / "in")]) == 0
     assert "rated" not in capsys.readouterr().err
+
+
+def test_without_dask_the_batches_run_here_with_a_note(tmp_path, capsys, monkeypatch):
+    # `pip install .` has no Dask (the [dask] extra): sweep and diagnose fall back to serial instead of failing
+    import importlib.util
+    import json
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "distributed" else real(name, *a))
+    assert main(["sweep", "demo", "--vary", "h_ambient=5:15:2", "--cycle", "fixed:2000:30:60",
+                 "--out", str(tmp_path)]) == 0
+    err = capsys.readouterr().err
+    assert "thermograph: Dask is not installed (pip install 'thermograph[dask]' for a local cluster): running the " \
+           "batches here, one after the other" in err
+    assert json.loads((tmp_path / "sweep.json").read_text())["scheduler"] == "serial"
+    # an address asked for still needs Dask, and says so
+    import thermograph.simulate.sweep as sw
+    monkeypatch.setattr(sw, "dask_client", lambda *a, **k: (_ for _ in ()).throw(
+        sw.ThermographError("distributed runs need Dask: pip install 'thermograph[dask]' (or run serially: --serial)")))
+    assert main(["sweep", "demo", "--vary", "h_ambient=5:15:2", "--cycle", "fixed:2000:30:60", "--scheduler",
+                 "tcp://10.0.0.1:8786", "--out", str(tmp_path / "b")]) == 2
+    assert "distributed runs need Dask" in capsys.readouterr().err
