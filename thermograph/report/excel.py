@@ -144,7 +144,8 @@ def _timeseries_notes(ts) -> list[str]:
              "timeseries.csv: time, inputs, signals, temperatures, friction and friction power (the heat flow of "
              "every link and stream is only in the CSV)."]
     if ts["every"] > 1:
-        notes.append(f"The Timeseries sheet keeps every {ts['every']}th output sample and the last "
+        nth = {2: "2nd", 3: "3rd"}.get(ts["every"], f"{ts['every']}th")
+        notes.append(f"The Timeseries sheet keeps every {nth} output sample and the last "
                      f"({len(ts['rows'])} rows of {ts['samples']}); timeseries.csv has them all.")
     return notes
 
