@@ -186,6 +186,8 @@ def cmd_run(args) -> int:
         write_json(stage("summary.json"), summary)
         write_run_report(stage("report.html"), result, summary)
         write_audit(stage("audit.xlsx"), result, summary)
+    for line in summary.get("cautions", []):  # --quiet or not: the numbers are less sure than they look
+        print(f"thermograph: warning: {line}", file=sys.stderr)
     if not args.quiet:
         e = summary["energy"]
         print(f"thermograph: {summary['duration_s']:.0f} s in {result.stats.wall_s:.2f} s wall; energy closure "

@@ -1,5 +1,6 @@
 """summary.json: totals by hand and by an independent solution, group audits that close, degraded cases."""
 
+import json
 import math
 
 import numpy as np
@@ -194,3 +195,16 @@ def test_a_start_colder_than_the_friction_model_was_checked_at_gets_a_note():
         notes[T] = [n for n in engine_summary(simulate(model, sched, start=T))["notes"] if "checked against" in n]
     assert len(notes[266.15]) == 1 and "-7 degC" in notes[266.15][0]
     assert notes[298.15] == []
+
+
+def test_a_cold_start_below_the_checked_range_is_a_caution_run_prints(tmp_path, capsys):
+    # -7 degC: friction extrapolated below the 20-25 degC warm-ups (thesis Sections 4.6-4.7): printed, even --quiet
+    from thermograph.cli import main
+    assert main(["run", "demo", "--cycle", "fixed:1500:40:60", "--start", "-7", "--out", str(tmp_path), "--quiet"]) == 0
+    err = capsys.readouterr().err
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert len(s["cautions"]) == 1 and "-7 degC" in s["cautions"][0] and s["cautions"][0] in s["notes"]
+    assert err == f"thermograph: warning: {s['cautions'][0]}\n"
+    assert main(["run", "demo", "--cycle", "fixed:1500:40:60", "--start", "25", "--out", str(tmp_path / "w"),
+                 "--quiet"]) == 0
+    assert capsys.readouterr().err == ""

@@ -25,7 +25,8 @@ Keys required by DESIGN.md: ``duration_s``, ``fuel_g``, ``energy``
 (Figure 5.10), ``film_heat`` (Figure 5.12), ``key_nodes``, ``warm_up`` (when each key node first
 reaches 20, 40, 60, 80 and 90 degC: :func:`warm_up`), ``phases``, ``solver``,
 ``compile``, ``events``, ``bounds``, ``audit_kJ``, ``timeseries_units`` (the unit of every column of
-``timeseries.csv``), ``notes``.
+``timeseries.csv``), ``notes`` and ``cautions`` (the notes that question the run's validity, such as friction
+extrapolated below the temperatures the friction model was checked at; ``run`` prints them as warnings).
 """
 
 from __future__ import annotations
@@ -319,6 +320,7 @@ def engine_summary(result, cycle=None, start=None) -> dict:
         notes.append(f"The cycle asks for {e['vehicle_brakes']:.4g} kJ more braking than the motored engine "
                      "absorbs (its friction and pumping): the vehicle's brakes take it.")
     cold = _cold_friction_note(g, obs)
+    out["cautions"] = [cold] if cold else []  # where the run leaves what the model was checked against
     if cold:
         notes.append(cold)
     inexact = [name for name, grp in out["groups"].items() if not grp["exact"]]
