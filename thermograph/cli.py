@@ -136,7 +136,7 @@ def cmd_run(args) -> int:
     from thermograph.compile import compile_graph
     from thermograph.report.excel import write_audit
     from thermograph.report.files import write_json
-    from thermograph.report.html import write_run_report
+    from thermograph.report.html import run_documents, write_run_report
     from thermograph.report.summary import engine_summary
     from thermograph.simulate import simulate
     graph = load_graph(args.workbook)
@@ -184,8 +184,9 @@ def cmd_run(args) -> int:
     with staged_outputs(out) as stage:  # all four files or (Ctrl-C, error) the previous run's four
         result.to_csv(stage("timeseries.csv"))
         write_json(stage("summary.json"), summary)
-        write_run_report(stage("report.html"), result, summary)
-        write_audit(stage("audit.xlsx"), result, summary)
+        documents = run_documents(result)  # the page and the workbook show the same equations: made once
+        write_run_report(stage("report.html"), result, summary, documents)
+        write_audit(stage("audit.xlsx"), result, summary, equations=documents[1])
     for line in summary.get("cautions", []):  # --quiet or not: the numbers are less sure than they look
         print(f"thermograph: warning: {line}", file=sys.stderr)
     if not args.quiet:

@@ -9,6 +9,8 @@ markup, and their generators escape the text they contain.
 
 from __future__ import annotations
 
+import copy
+
 from pathlib import Path
 
 import jinja2
@@ -108,13 +110,14 @@ def _figures(result, summary: dict, terms) -> dict[str, Markup]:
     return {k: Markup(v) for k, v in figs.items()}  # generated SVG: matplotlib escapes the text in it
 
 
-def context(result, summary: dict, figures: bool = True) -> dict:
-    """Everything the template needs: the summary, its tables, figures and the equations."""
+def context(result, summary: dict, figures: bool = True, terms=None, equations=None) -> dict:
+    """Everything the template needs: the summary, its tables, figures and the equations (``terms`` and
+    ``equations`` as :func:`run_documents` gives them, when the audit workbook is written from the same)."""
     from thermograph.report.equations import node_equations
     g = result.model.graph
-    terms = node_terms(result)
+    terms = node_terms(result) if terms is None else terms
     s = summary
-    eqs = node_equations(result, terms)
+    eqs = node_equations(result, terms) if equations is None else copy.deepcopy(equations)
     for doc in eqs:
         for key in ("lhs_mathml", "closed_form_mathml"):
             doc[key] = Markup(doc[key]) if doc[key] else None  # generated MathML: the printer escapes text
@@ -148,11 +151,20 @@ def context(result, summary: dict, figures: bool = True) -> dict:
     }
 
 
-def render_run(result, summary: dict, figures: bool = True) -> str:
-    """The report page of a run as HTML text."""
-    return environment().get_template("report.html.j2").render(**context(result, summary, figures))
+def run_documents(result) -> tuple[list, list[dict]]:
+    """(balance terms, node equations) of a run: what the page and the audit workbook both show, computed once
+    (3 s on the VIPER, most of it the MathML of every balance)."""
+    from thermograph.report.equations import node_equations
+    terms = node_terms(result)
+    return terms, node_equations(result, terms)
 
 
-def write_run_report(path, result, summary: dict) -> Path:
+def render_run(result, summary: dict, figures: bool = True, documents=None) -> str:
+    """The report page of a run as HTML text (``documents``: :func:`run_documents`, if already made)."""
+    terms, eqs = documents if documents is not None else (None, None)
+    return environment().get_template("report.html.j2").render(**context(result, summary, figures, terms, eqs))
+
+
+def write_run_report(path, result, summary: dict, documents=None) -> Path:
     """Write ``report.html`` for a run (atomically)."""
-    return atomic_write_text(path, render_run(result, summary))
+    return atomic_write_text(path, render_run(result, summary, documents=documents))
