@@ -227,8 +227,24 @@ def _out_folder(out: str, names, inputs) -> Path:
     if path.exists() and not path.is_dir():
         raise ThermographError("--out names a file; it must be a folder (created if missing)", location=str(path))
     refuse_overwriting_inputs(path, names, [str(p) for p in inputs if p])
+    missing = [p for p in (path, *path.parents) if not p.exists()]
     path.mkdir(parents=True, exist_ok=True)
+    _CREATED.extend(missing)  # innermost first: removed again if the command fails before writing in them
     return path
+
+
+#: Output folders the running command made (innermost first), for :func:`_remove_empty_created`.
+_CREATED: list[Path] = []
+
+
+def _remove_empty_created() -> None:
+    """A failed or interrupted command leaves no empty output folder it made itself."""
+    for p in _CREATED:
+        try:
+            p.rmdir()  # only if empty
+        except OSError:
+            break  # not empty (or not ours any more): neither are its parents to remove
+    _CREATED.clear()
 
 
 def _warm_up_line(summary) -> str:
@@ -526,10 +542,14 @@ def _with_cell(exc: ThermographError) -> str:
 
 def main(argv=None) -> int:
     _CELLS.clear()
+    _CREATED.clear()
     parser = build_parser()
     args = parser.parse_args(argv)
+    done = False
     try:
-        return args.func(args)
+        code = args.func(args)
+        done = True
+        return code
     except ThermographError as exc:
         if args.debug:
             raise
@@ -544,6 +564,10 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("thermograph: interrupted", file=sys.stderr)
         return 130
+    finally:
+        if not done:
+            _remove_empty_created()
+        _CREATED.clear()
 
 
 if __name__ == "__main__":

@@ -217,3 +217,22 @@ def test_without_dask_the_batches_run_here_with_a_note(tmp_path, capsys, monkeyp
     assert main(["sweep", "demo", "--vary", "h_ambient=5:15:2", "--cycle", "fixed:2000:30:60", "--scheduler",
                  "tcp://10.0.0.1:8786", "--out", str(tmp_path / "b")]) == 2
     assert "distributed runs need Dask" in capsys.readouterr().err
+
+
+def test_a_failed_command_leaves_no_empty_folder_it_made(tmp_path, capsys, monkeypatch):
+    # the sweep fails after its output folder was made: the folders it made go, a folder that was there stays
+    import thermograph.simulate.sweep as sw
+    from thermograph.errors import SimulationError
+
+    def fails(*args, **kwargs):
+        raise SimulationError("the balance of film node f has no solution", location="t = 0.000 s")
+    monkeypatch.setattr(sw, "sweep", fails)
+    bad = ["sweep", "demo", "--vary", "h_ambient=5:15:2", "--serial", "--cycle", "fixed:2000:30:60", "--quiet"]
+    assert main(bad + ["--out", str(tmp_path / "new" / "deeper")]) == 2
+    assert "no solution" in capsys.readouterr().err and not (tmp_path / "new").exists()
+    (tmp_path / "kept").mkdir()
+    assert main(bad + ["--out", str(tmp_path / "kept" / "sweep")]) == 2
+    assert (tmp_path / "kept").is_dir() and not (tmp_path / "kept" / "sweep").exists()
+    (tmp_path / "kept" / "sweep").mkdir()  # an existing (empty) output folder is the user's: kept
+    assert main(bad + ["--out", str(tmp_path / "kept" / "sweep")]) == 2
+    assert (tmp_path / "kept" / "sweep").is_dir()
