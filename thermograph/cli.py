@@ -394,8 +394,12 @@ def cmd_sweep(args) -> int:
     w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
     w.writeheader()
     w.writerows(rows)
+    units = {k: graph.parameters[k].unit for k in vary}
+    units.update({k: "degC" for k in rows[0] if k.startswith(("T_end:", "T_max:"))})
+    units.update({"fuel_g": "g", "friction_kJ": "kJ", "closure_relative": "-"})
     doc = {"engine": graph.name, "cycle": cycle.name, "start": start, "scheduler": res.scheduler,
-           "vary": {k: v.tolist() for k, v in vary.items()}, "stats": res.stats,
+           "vary": {k: v.tolist() for k, v in vary.items()}, "units": {k: units[k] for k in rows[0] if k in units},
+           "stats": res.stats,
            "guard": {"ok": not problems, "problems": problems}, "variants": rows}
     with staged_outputs(out) as stage:  # both files or (Ctrl-C, error) the previous sweep's
         atomic_write_text(stage("sweep.csv"), buf.getvalue())

@@ -150,6 +150,9 @@ def test_sweep_command_writes_one_row_per_variant(tmp_path):
     assert len(rows) == 6 and float(rows[-1]["h_ambient"]) == 15.0 and float(rows[-1]["UA_radiator"]) == 600.0
     info = json.load(open(tmp_path / "sweep.json"))
     assert info["scheduler"] == "serial" and info["stats"]["variants"] == 6
+    # every column's unit: the varied parameters' from the workbook, temperatures in degC
+    assert info["units"]["h_ambient"] == "W/(m^2 K)" and info["units"]["friction_kJ"] == "kJ"
+    assert set(info["units"]) == set(rows[0]) and info["units"][next(k for k in rows[0] if "T_end:" in k)] == "degC"
     assert main(["sweep", "demo", "--vary", "h_ambient=5:15", "--serial", "--out", str(tmp_path)]) == 2
 
 
