@@ -21,10 +21,12 @@ graph rows, which is the point (two circuits are two graphs, not two code paths)
 
 from __future__ import annotations
 
+import inspect
+
 import sympy as sp
 
-from thermograph.engine.viper import (RATED_RANGE, S, T, add_cam_bearings, add_combustion, add_cooling, add_oil,
-                                     add_oil_supply, visc_factor)
+from thermograph.engine.viper import (RATED_RANGE, S, T, add_cam_bearings, add_combustion, add_cooling,
+                                     add_friction_constants, add_oil, add_oil_supply, visc_factor)
 from thermograph.graph import EngineGraph
 from thermograph.physics import friction as fr
 from thermograph.physics.registry import call
@@ -109,7 +111,10 @@ def add_bulk_friction(g: EngineGraph, L) -> None:
     Nf = sp.Max(N, S("N_friction_min"))
     B, St, nc, nb, nv = S("BORE"), S("STROKE"), S("NUM_CYL"), S("NUM_BEARINGS"), S("NUM_VALVES")
     bulk = visc_factor(T("sump"), S("n_bulk"))
-    o = fr.ORIGINAL
+    o = add_friction_constants(g, fr.ORIGINAL, "thesis Table 4.1, original (the bulk-oil model's)")
+    defaults = inspect.signature(fr.auxiliary_pnh_fmep).parameters  # Eq. 3.30's coefficients, written there once
+    aux = [P(f"{k}_auxiliary", defaults[k].default, unit, f"PNH auxiliary FMEP coefficient {k} of Eq. 3.30",
+             "thesis Eq. 3.30 (PNH)") for k, unit in (("a", "kPa"), ("b", "kPa min/rev"), ("c", "kPa (min/rev)^2"))]
     to_oil = S("frac_friction_to_oil")
     liner = {L.nodes["liner_mid"]: (1 - to_oil) * sp.Rational(3, 5), L.nodes["liner_top"]: (1 - to_oil) / 5,
              L.nodes["liner_bottom"]: (1 - to_oil) / 5, "piston_splash": to_oil}
@@ -133,7 +138,7 @@ def add_bulk_friction(g: EngineGraph, L) -> None:
                                                         B, St, nc, o["C_oh"]), head),
         ("oscillating_mixed", "valvetrain", call("oscillating_mixed_fmep", Nf, S("MAX_VALVE_LIFT"), nv, St, nc,
                                                  o["C_om"], 1000), head),
-        ("auxiliary", "auxiliary", call("auxiliary_pnh_fmep", Nf), {"coolant": sp.Rational(1, 3), "pump":
+        ("auxiliary", "auxiliary", call("auxiliary_pnh_fmep", Nf, *aux), {"coolant": sp.Rational(1, 3), "pump":
                                                                      sp.Rational(2, 3)}),
     ]
     for name, group, fmep, heat_to in terms:

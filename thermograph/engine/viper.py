@@ -137,6 +137,46 @@ def visc_factor(Tk, n) -> sp.Expr:
 
 
 # ---------------------------------------------------------------------------------------------------- friction
+#: Table 4.1's friction constants (thesis nomenclature): the units the correlations take them in, and their term.
+FRICTION_CONSTANTS = {
+    "C_cs": ("kPa m^2", "crankshaft seal term, Eq. 4.5"),
+    "C_cb": ("kPa min/(rev m)", "crankshaft main bearing term, Eq. 4.5"),
+    "C_td": ("kPa (min/(rev m))^2", "crankshaft turbulent dissipation term, Eq. 4.5"),
+    "C_ps": ("kPa s", "piston skirt term, Eq. 4.7"),
+    "C_pr": ("kPa m^2", "piston ring term, Eq. 4.7"),
+    "C_be": ("kPa min/(rev m)", "big-end bearing term, Eq. 4.7"),
+    "C_vs": ("kPa", "camshaft seal term, Eq. 4.9"),
+    "C_vb": ("kPa m^3 min/rev", "camshaft bearing term, Eq. 4.9"),
+    "C_ff": ("kPa m", "flat follower term, Eq. 4.9"),
+    "C_oh": ("kPa (mm min/rev)^0.5", "oscillating hydrodynamic term, Eq. 4.9 (PNH's mm units)"),
+    "C_om": ("kPa", "oscillating mixed term, Eq. 4.9"),
+}
+#: Eq. 4.10's pump coefficients (Table 4.1 pump table): alpha [kPa], beta [kPa min/rev], gamma [kPa (min/rev)^2].
+PUMP_UNITS = {"alpha": "kPa", "beta": "kPa min/rev", "gamma": "kPa (min/rev)^2"}
+
+
+def add_friction_constants(g: EngineGraph, table: dict, origin: str) -> dict[str, sp.Symbol]:
+    """Table 4.1's friction constants as workbook rows (``C_ps`` ...), so that an engineer calibrating friction
+    against a teardown or a motored test edits a row (the thesis scales them to its own test bed, Section 7.1)
+    and a sweep or the diagnosis's re-tune can move them. Returns name -> symbol."""
+    for name, (unit, term) in FRICTION_CONSTANTS.items():
+        g.parameter(name, table[name], unit, f"friction constant of the {term}", origin)
+    return {name: S(name) for name in FRICTION_CONSTANTS}
+
+
+def add_pump_constants(g: EngineGraph) -> dict[str, tuple[sp.Symbol, sp.Symbol, sp.Symbol]]:
+    """Eq. 4.10's coefficients of the coolant, oil and fuel pumps as rows (``alpha_oil_pump`` ...), from the
+    Table 4.1 pump table (:data:`thermograph.physics.friction.PUMPS`). Returns pump -> (alpha, beta, gamma)."""
+    from thermograph.physics.friction import PUMPS
+    out = {}
+    for pump, c in PUMPS.items():
+        for k, unit in PUMP_UNITS.items():
+            g.parameter(f"{k}_{pump}", c[k], unit, f"{pump.replace('_', ' ')} FMEP coefficient {k} of Eq. 4.10",
+                        "thesis Table 4.1 (pump table)")
+        out[pump] = tuple(S(f"{k}_{pump}") for k in PUMP_UNITS)
+    return out
+
+
 def add_cam_bearings(g: EngineGraph) -> sp.Symbol:
     """``N_cam_bearings``, the camshaft bearing count n_b of the C_vb term (Eq. 3.29, 4.9), as a formula.
 
@@ -182,35 +222,40 @@ def add_local_friction(g: EngineGraph, L, valvetrain_oil_node: str, big_end_node
     T_film = T(film) if len(films) == 1 else sp.Add(*[T(f) for f in films]) / len(films)
     to_films = {f: (1 if len(films) == 1 else sp.Rational(1, len(films))) for f in films}
     liner_mid, head_intake = _each(L, "liner_mid")[0], _each(L, "head_intake")[0]
+    from thermograph.physics.friction import REVISED
+    C = add_friction_constants(g, REVISED, "thesis Table 4.1, revised (C_ps and C_pr swapped back to their terms: "
+                                           "physics/friction.py)")
+    pump = add_pump_constants(g)
     terms = [
-        ("crank_seals", "crankshaft", call("crankshaft_seal_fmep", S("BRG_DIA"), B, St, nc), None,
+        ("crank_seals", "crankshaft", call("crankshaft_seal_fmep", S("BRG_DIA"), B, St, nc, C["C_cs"]), None,
          _spread(L, {"crankcase_lower": 1}), "boundary"),
-        *[(name, "crankshaft", call("crankshaft_main_bearing_fmep", Nf, S("BRG_DIA"), S("BRG_LEN"), nb, B, St, nc)
-           * share * visc_factor(T(f), 1), f, {f: 1}, "hydrodynamic")
+        *[(name, "crankshaft", call("crankshaft_main_bearing_fmep", Nf, S("BRG_DIA"), S("BRG_LEN"), nb, B, St, nc,
+                                    C["C_cb"]) * share * visc_factor(T(f), 1), f, {f: 1}, "hydrodynamic")
           for name, f, share in ([("main_bearings", film, 1)] if len(films) == 1 else
                                  [(f"main_bearings_b{j}", f, 1 / nb) for j, f in enumerate(films, start=1)])],
-        ("turbulent_dissipation", "crankshaft", call("crankshaft_turbulent_dissipation_fmep", Nf, S("BRG_DIA"), nb, nc),
-         None, to_films, "turbulent"),
-        ("piston_skirt", "reciprocating", call("piston_skirt_fmep", Nf, B, St) * visc_factor(Tl, sp.Rational(1, 2)),
-         liner_mid, liner, "hydrodynamic"),
-        ("piston_rings", "reciprocating", call("piston_ring_fmep", Nf, B) * visc_factor(Tl, sp.Rational(1, 2)),
-         liner_mid, liner, "hydrodynamic"),
-        ("big_ends", "reciprocating", call("big_end_bearing_fmep", Nf, S("CRANKPIN_DIA"), S("CRANKPIN_LEN"), nc, B, St, nc)
-         * visc_factor(T_film, 1), film, {big_end_node: 1}, "hydrodynamic"),
-        ("cam_seals", "valvetrain", call("camshaft_seal_fmep"), None, vt_heat, "boundary"),
-        ("cam_bearings", "valvetrain", call("cam_bearing_fmep", Nf, S("N_cam_bearings"), B, St, nc)
+        ("turbulent_dissipation", "crankshaft", call("crankshaft_turbulent_dissipation_fmep", Nf, S("BRG_DIA"), nb, nc,
+                                                     C["C_td"]), None, to_films, "turbulent"),
+        ("piston_skirt", "reciprocating", call("piston_skirt_fmep", Nf, B, St, C["C_ps"])
+         * visc_factor(Tl, sp.Rational(1, 2)), liner_mid, liner, "hydrodynamic"),
+        ("piston_rings", "reciprocating", call("piston_ring_fmep", Nf, B, C["C_pr"])
+         * visc_factor(Tl, sp.Rational(1, 2)), liner_mid, liner, "hydrodynamic"),
+        ("big_ends", "reciprocating", call("big_end_bearing_fmep", Nf, S("CRANKPIN_DIA"), S("CRANKPIN_LEN"), nc, B, St, nc,
+                                           C["C_be"]) * visc_factor(T_film, 1), film, {big_end_node: 1}, "hydrodynamic"),
+        ("cam_seals", "valvetrain", call("camshaft_seal_fmep", C["C_vs"]), None, vt_heat, "boundary"),
+        ("cam_bearings", "valvetrain", call("cam_bearing_fmep", Nf, S("N_cam_bearings"), B, St, nc, C["C_vb"])
          * visc_factor(T_head, 1), head_intake, vt_heat, "hydrodynamic"),
-        ("flat_follower", "valvetrain", call("flat_follower_fmep", Nf, nv, St, nc), None, vt_heat, "mixed"),
+        ("flat_follower", "valvetrain", call("flat_follower_fmep", Nf, nv, St, nc, C["C_ff"]), None, vt_heat, "mixed"),
         ("oscillating_hydrodynamic", "valvetrain", call("oscillating_hydrodynamic_fmep", Nf, S("MAX_VALVE_LIFT"), nv,
-                                                        B, St, nc) * visc_factor(T_head, 1),
+                                                        B, St, nc, C["C_oh"]) * visc_factor(T_head, 1),
          head_intake, vt_heat, "hydrodynamic"),
-        ("oscillating_mixed", "valvetrain", call("oscillating_mixed_fmep", Nf, S("MAX_VALVE_LIFT"), nv, St, nc), None,
-         vt_heat, "mixed"),
-        ("coolant_pump", "auxiliary", call("coolant_pump_fmep", Nf), None, {"coolant": 1}, "drive"),
-        ("oil_pump", "auxiliary", call("oil_pump_fmep", Nf, visc_factor(Ts, sp.Rational(3, 5))), "sump",
-         {pump_node: 1}, "drive"),
-        ("fuel_pump", "auxiliary", call("fuel_pump_fmep", Nf, visc_factor(Ts, sp.Rational(1, 2))), "sump", {},
+        ("oscillating_mixed", "valvetrain", call("oscillating_mixed_fmep", Nf, S("MAX_VALVE_LIFT"), nv, St, nc,
+                                                 C["C_om"]), None, vt_heat, "mixed"),
+        ("coolant_pump", "auxiliary", call("coolant_pump_fmep", Nf, *pump["coolant_pump"]), None, {"coolant": 1},
          "drive"),
+        ("oil_pump", "auxiliary", call("oil_pump_fmep", Nf, visc_factor(Ts, sp.Rational(3, 5)), *pump["oil_pump"]),
+         "sump", {pump_node: 1}, "drive"),
+        ("fuel_pump", "auxiliary", call("fuel_pump_fmep", Nf, visc_factor(Ts, sp.Rational(1, 2)), *pump["fuel_pump"]),
+         "sump", {}, "drive"),
     ]
     for name, group, fmep, vnode, heat_to, regime in terms:
         g.friction(name, fmep, group, heat_to, viscosity_node=vnode, regime=regime)
