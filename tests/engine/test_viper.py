@@ -69,6 +69,21 @@ def test_friction_at_90C_everywhere_equals_the_physics_breakdown(model):
         assert float(obs[f"FMEP:{term}"]) == pytest.approx(ref[term], rel=1e-9)
 
 
+def test_table_4_1_constants_are_rows_and_move_their_terms(model):
+    # the shipped values are the thesis's (physics.friction.REVISED, PUMPS); a term is linear in its constant
+    # (Eq. 4.5-4.10), so doubling C_ps doubles the piston skirt FMEP and leaves the rings alone
+    for name, value in friction.REVISED.items():
+        assert model.parameter(name) == value, name
+    assert model.parameter("alpha_oil_pump") == friction.PUMPS["oil_pump"]["alpha"]
+    x = np.full(model.n, 350.0)
+    u = np.array([2000.0 if n == "N" else 30.0 if n == "torque" else 293.15 if n == "T_amb" else 0.0
+                  for n in model.inputs])
+    base = model.observe(0.0, x, u, np.zeros(0))
+    twice = model.with_parameters(C_ps=2 * friction.REVISED["C_ps"]).observe(0.0, x, u, np.zeros(0))
+    assert float(twice["FMEP:piston_skirt"]) == pytest.approx(2 * float(base["FMEP:piston_skirt"]), rel=1e-12)
+    assert float(twice["FMEP:piston_rings"]) == pytest.approx(float(base["FMEP:piston_rings"]), rel=1e-12)
+
+
 @pytest.mark.xfail(strict=True, reason="measured: fully warm rubbing FMEP at 2000 rev/min, 30 N m is 38.7 kPa against "
                                        "the thesis's 56 kPa (-31 %): the Table 4.1 revised constants give 46.2 kPa at "
                                        "90 degC (physics tests) and the fully warm local temperatures (liner 111 degC, "

@@ -37,6 +37,7 @@ from thermograph.graph import EngineGraph
 from thermograph.graph.model import FRICTION_TOTAL
 from thermograph.physics import coolant as coolant_props
 from thermograph.physics import oil as oil_props
+from thermograph.physics.friction import PUMPS, REVISED
 from thermograph.physics.registry import call
 
 R = dict(real=True)
@@ -167,7 +168,6 @@ def add_friction_constants(g: EngineGraph, table: dict, origin: str) -> dict[str
 def add_pump_constants(g: EngineGraph) -> dict[str, tuple[sp.Symbol, sp.Symbol, sp.Symbol]]:
     """Eq. 4.10's coefficients of the coolant, oil and fuel pumps as rows (``alpha_oil_pump`` ...), from the
     Table 4.1 pump table (:data:`thermograph.physics.friction.PUMPS`). Returns pump -> (alpha, beta, gamma)."""
-    from thermograph.physics.friction import PUMPS
     out = {}
     for pump, c in PUMPS.items():
         for k, unit in PUMP_UNITS.items():
@@ -222,7 +222,6 @@ def add_local_friction(g: EngineGraph, L, valvetrain_oil_node: str, big_end_node
     T_film = T(film) if len(films) == 1 else sp.Add(*[T(f) for f in films]) / len(films)
     to_films = {f: (1 if len(films) == 1 else sp.Rational(1, len(films))) for f in films}
     liner_mid, head_intake = _each(L, "liner_mid")[0], _each(L, "head_intake")[0]
-    from thermograph.physics.friction import REVISED
     C = add_friction_constants(g, REVISED, "thesis Table 4.1, revised (C_ps and C_pr swapped back to their terms: "
                                            "physics/friction.py)")
     pump = add_pump_constants(g)
