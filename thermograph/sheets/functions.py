@@ -70,7 +70,7 @@ class FormulaFunction:
     result_kind
         :data:`NUMBER` or :data:`CONDITION`.
     sympy_func
-        The sympy class this function builds, so that :func:`~thermograph.sheets.formula.to_excel`
+        The sympy class this function builds, so that :func:`~thermograph.sheets.excel_print.to_excel`
         can write it back by name; ``None`` means "a sympy function of the same name".
     origin
         ``"excel"`` for Excel built-ins, ``"thermograph"`` for correlations.

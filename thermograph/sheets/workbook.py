@@ -23,7 +23,8 @@ from thermograph.files import atomic_save_workbook
 from thermograph.graph import EngineGraph
 from thermograph.graph.model import FRICTION_TOTAL, STANDARD_INPUTS, valid_name
 from thermograph.sheets import schema
-from thermograph.sheets.formula import NOT_SI, NameTable, name_problem, parse_formula, to_excel
+from thermograph.sheets.excel_print import to_excel
+from thermograph.sheets.formula import NOT_SI, NameTable, name_problem, parse_formula
 from thermograph.sheets.functions import REGISTRY
 
 #: Limits checked in the zip directory before openpyxl opens the file.
