@@ -27,7 +27,7 @@ def demo_engine() -> EngineGraph:
     g = EngineGraph("demo_i4", displacement="V_d")
     N, torque, T_amb = g.input("N"), g.input("torque"), g.input("T_amb")
     P = g.parameter
-    V_d = P("V_d", 0.001999, "m^3", "swept volume of the engine", "Ford 2.0 EcoBoost public data")
+    P("V_d", 0.001999, "m^3", "swept volume of the engine", "Ford 2.0 EcoBoost public data")
     cp_oil = P("cp_oil", 2000.0, "J/(kg K)", "oil specific heat", "mineral/synthetic oil near 60 degC")
     cp_cool = P("cp_coolant", 3500.0, "J/(kg K)", "50/50 glycol-water specific heat", "CoolProp MEG-50 at 60 degC")
     m_oil = P("m_oil", 4.5, "kg", "sump oil mass (about 5 l)")

@@ -303,7 +303,7 @@ def add_oil_supply(g: EngineGraph):
 def add_viper_oil_circuit(g: EngineGraph, L) -> dict:
     """The VIPER circuit of Sections 5.2-5.4; returns the names the friction model heats."""
     P = g.parameter
-    N, cp, rho = S("N"), S("cp_oil"), S("rho_oil")
+    cp, rho = S("cp_oil"), S("rho_oil")
     P_gal, mu_flow, m_main, m_be, m_head = add_oil_supply(g)
     P("NUM_JETS", S("NUM_CYL"), "", "piston cooling jets: one per cylinder", "thesis Section 5.2 (one jet per "
       "piston, four on the VIPER)")

@@ -63,7 +63,6 @@ class _Checker:
         from thermograph.graph.model import valid_name
         g = self.g
         value_names = [*g.parameters, *g.inputs, *g.switches, *g.signals]
-        edge_names = [*g.links, *g.flows, *g.sources, *g.frictions]
         for label, names in (("node", g.nodes), ("parameter", g.parameters), ("input", g.inputs),
                              ("switch", g.switches), ("link", g.links), ("flow", g.flows),
                              ("source", g.sources), ("friction term", g.frictions), ("event", g.events),
