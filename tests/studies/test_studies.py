@@ -175,6 +175,41 @@ def test_cli_study(tmp_path, capsys):
     assert "unknown study 'nope'" in capsys.readouterr().err
 
 
+# --------------------------------------------------------------------------- CVH: the bulk-oil friction model
+@pytest.fixture(scope="module")
+def cvh_ctx():
+    from thermograph.engine.cvh import cvh_engine
+    return StudyContext(cvh_engine(), t_end=600.0)
+
+
+def test_cvh_cooler_sweep_moves_piston_and_bearing_friction_with_the_bulk_oil(cvh_ctx):
+    # Every CVH friction term takes the sump oil's viscosity (Eq. 3.32), so the piston assembly and the bearings
+    # must move the same way, opposite to the sump oil's temperature: warmer oil, lower viscosity, less friction.
+    from thermograph.studies.cooler_effectiveness import sweep
+    runs, pistons, bearings = sweep(cvh_ctx, (0.2, 1.0), model=cvh_ctx.compile())
+    assert pistons == ["piston_skirt", "piston_rings"] and bearings == ["main_bearings", "big_ends"]
+    lo, hi = runs
+    dT = float(np.mean(hi.series("T:sump") - lo.series("T:sump")))
+    dWp = hi.friction_of(pistons) - lo.friction_of(pistons)
+    dWb = hi.friction_of(bearings) - lo.friction_of(bearings)
+    assert abs(dT) > 0.1
+    assert np.sign(dWp) == np.sign(dWb) == -np.sign(dT)
+
+
+def test_studies_of_the_local_model_refuse_a_bulk_oil_engine_saying_why(cvh_ctx):
+    with pytest.raises(GraphError, match="bulk-oil model.*not two places to warm"):
+        run_study("local-temperature", cvh_ctx.graph, ctx=cvh_ctx)
+
+
+def test_cvh_warm_up_friction_runs_without_film_rows(cvh_ctx):
+    r = run_study("warm-up-friction", cvh_ctx.graph, ctx=StudyContext(cvh_ctx.graph))
+    quantities = [row["quantity"] for row in r.rows]
+    assert not any("bearing friction heat carried off" in q for q in quantities)
+    assert "no bearing film nodes" in r.verdict
+    # the bulk model's piston assembly falls as the sump oil warms (Eq. 3.32, index 0.24)
+    assert r.value("piston assembly friction reduction, 25 degC start") > 0
+
+
 # ------------------------------------------------------------------------------------------- VIPER, short runs
 VIPER_T_END = 600.0  # the first two urban cycles of the aNEDC: oil and coolant warming, thermostat closed
 

@@ -253,3 +253,24 @@ def test_reference_viscosity_puts_every_friction_term_at_90_degC(source, viper_g
             assert set(r.parameters) - set(g.parameters) == {"reference_viscosity_weight"}
         else:
             assert getattr(r, attr) == getattr(g, attr), attr
+
+
+def test_piston_and_bearing_terms_under_the_bulk_oil_model_are_found_by_their_correlations(viper_graph):
+    # Under the local model (VIPER) the viscosity node says what a term is: skirt and rings at the liner, main
+    # bearings and big ends at the film. Under the bulk-oil model (the CVH, Section 3.7) every term is at the
+    # sump, so the PNH correlation a term calls says it (Eq. 3.27-3.32): piston_skirt_fmep, piston_ring_fmep;
+    # crankshaft_main_bearing_fmep, big_end_bearing_fmep.
+    from thermograph.engine.cvh import cvh_engine
+    cvh = cvh_engine()
+    assert tf.local_friction(viper_graph) and not tf.local_friction(cvh)
+    assert {cvh.frictions[n].viscosity_node for n in cvh.frictions} == {"sump"}
+    assert tf.piston_assembly_terms(cvh) == ["piston_skirt", "piston_rings"]
+    assert tf.journal_bearing_terms(cvh) == ["main_bearings", "big_ends"]
+    assert tf.piston_assembly_terms(viper_graph) == tf.piston_terms(viper_graph)
+    assert tf.journal_bearing_terms(viper_graph) == tf.bearing_terms(viper_graph)
+    # a reciprocating term that calls no piston correlation (the big ends) is not the piston assembly
+    no_pistons = cvh.copy()
+    for n in ("piston_skirt", "piston_rings"):
+        del no_pistons.frictions[n]
+    with pytest.raises(GraphError, match="no piston friction terms"):
+        tf.piston_assembly_terms(no_pistons)

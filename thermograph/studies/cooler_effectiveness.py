@@ -6,7 +6,10 @@ values) and the aNEDC is run from cold. Fuel saving is
 ``(fuel(0.2) - fuel(1.0)) / fuel(0.2)`` [%]. Piston friction is the cycle work of
 the reciprocating terms whose viscosity is set by the liner; bearing friction
 the work of the terms whose viscosity is set by a bearing film (main bearings,
-big ends); their changes are ``(W(1.0) - W(0.2)) / W(0.2)`` [%].
+big ends); their changes are ``(W(1.0) - W(0.2)) / W(0.2)`` [%]. An engine with
+the bulk-oil friction model (the CVH) has every term at the sump oil's viscosity;
+its piston and bearing terms are those that call the PNH piston (skirt, rings) and
+journal bearing (main, big end) correlations, and both follow the bulk oil.
 """
 
 from __future__ import annotations
@@ -15,8 +18,8 @@ import numpy as np
 
 from thermograph.studies.plotting import time_lines, xy_lines
 from thermograph.studies.runner import StudyResult, Timer, percent, require_fuel, thesis_row
-from thermograph.studies.transforms import (bearing_terms, bulk_oil_node, coolant_node,
-                                            cooler_effectiveness_parameter, piston_terms)
+from thermograph.studies.transforms import (bulk_oil_node, coolant_node, cooler_effectiveness_parameter,
+                                            journal_bearing_terms, local_friction, piston_assembly_terms)
 
 NAME = "cooler-effectiveness"
 CYCLE = "anedc"
@@ -32,7 +35,7 @@ def sweep(ctx, values, cycle=CYCLE, model=None):
     """Runs at each effectiveness (on ``model``, default the study engine); returns (runs, piston, bearing terms)."""
     g = ctx.graph
     name = cooler_effectiveness_parameter(g)
-    pistons, bearings = piston_terms(g), bearing_terms(g)
+    pistons, bearings = piston_assembly_terms(g), journal_bearing_terms(g)
     model = ctx.study_model() if model is None else model
     runs = [ctx.run(model.with_parameters(**{name: e}), cycle, "cold", label=f"effectiveness {e:g}") for e in values]
     return runs, pistons, bearings
@@ -60,9 +63,16 @@ def study(ctx, values=EFFECTIVENESS) -> StudyResult:
               for e, d, p, b, t in zip(values, runs, Wp, Wb, Wt)])
     verdict = (f"Raising the oil cooler effectiveness from {values[0]:g} to {values[-1]:g} "
                f"{'saves' if saving >= 0 else 'costs'} {abs(saving):.2f} % of the aNEDC fuel (thesis 0.3-0.4 %; the "
-               f"issue asks for less than 0.6 %). Piston friction {'rises' if dp > 0 else 'falls'} by {abs(dp):.2f} % "
-               f"as the liner cools with the coolant, bearing friction {'falls' if db < 0 else 'rises'} by "
-               f"{abs(db):.2f} % as the oil warms (thesis: piston up, bearings down).")
+               f"issue asks for less than 0.6 %). ")
+    if local_friction(ctx.graph):
+        verdict += (f"Piston friction {'rises' if dp > 0 else 'falls'} by {abs(dp):.2f} % as the liner cools with "
+                    f"the coolant, bearing friction {'falls' if db < 0 else 'rises'} by {abs(db):.2f} % as the oil "
+                    f"warms (thesis: piston up, bearings down).")
+    else:
+        d_oil = table[1][-1][5] - table[1][0][5]
+        verdict += (f"Every friction term of this engine takes the bulk oil's viscosity, so piston and bearing "
+                    f"friction move together ({dp:+.2f} % and {db:+.2f} %, the sump oil {d_oil:+.1f} K at the "
+                    f"end); the thesis's piston up, bearings down is the local-temperature model's.")
     x = np.array(values)
     plots = {"fuel": xy_lines({"fuel": (x, fuel)}, "oil cooler effectiveness", "aNEDC fuel [g]",
                               "fuel against cooler effectiveness (Fig. 6.18)", markers=True),

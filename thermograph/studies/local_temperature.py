@@ -14,9 +14,10 @@ friction work over the 1500 s.
 
 from __future__ import annotations
 
+from thermograph.errors import GraphError
 from thermograph.studies.plotting import time_lines
 from thermograph.studies.runner import StudyResult, Timer, percent, thesis_row
-from thermograph.studies.transforms import liner_node
+from thermograph.studies.transforms import bulk_oil_node, liner_node, local_friction
 
 NAME = "local-temperature"
 SPEED_RPM, TORQUE_NM, SECONDS = 2000.0, 30.0, 1500.0
@@ -30,6 +31,12 @@ def _row(q, v, u):
 def study(ctx) -> StudyResult:
     clock = Timer()
     g = ctx.graph
+    if not local_friction(g):
+        raise GraphError(f"study {NAME} raises the viscosity temperature of the piston terms at the mid-stroke liner "
+                         "and of the bearing terms at the bearing film, the local-temperature friction model's "
+                         "(thesis Chapter 4); this engine has no friction row at a liner and a film (its terms take "
+                         f"the viscosity of {bulk_oil_node(g)}, the bulk-oil model), so there are not two places "
+                         "to warm", location=f"engine {g.name}")
     cycle = f"fixed:{SPEED_RPM:g}:{TORQUE_NM:g}:{SECONDS:g}"
     se = ctx.study_engine()
     k_liner, k_bear = se.knob("dT_viscosity_liner"), se.knob("dT_viscosity_bearings")

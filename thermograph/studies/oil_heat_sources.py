@@ -123,7 +123,9 @@ def study(ctx) -> StudyResult:
     verdict = (f"Over the aNEDC the oil takes {total / 1e3:.0f} kJ from its sources; the largest is {ranked[0]} with "
                f"{shares[ranked[0]]:.0f} %" + (f", then {ranked[1]} with {shares[ranked[1]]:.0f} %"
                                                if len(ranked) > 1 else "")
-               + f". The piston cooling jets give {jets:.0f} % (thesis 56 %, the largest single source)"
+               + (f". The piston cooling jets give {jets:.0f} % (thesis 56 %, the largest single source)"
+                  if "jets" in cats else ". The engine has no piston cooling jets (on the VIPER the thesis finds them "
+                                         "the largest single source, 56 %)")
                + (f"; the biggest sink is {sinks[0]} ({-cats[sinks[0]] / 1e3:.0f} kJ out)." if sinks else ".")
                + (f" Of the jets' {cats['jets'] / 1e3:.0f} kJ, {kept / 1e3:.0f} kJ "
                   f"({percent(kept, cats['jets']):.0f} %) stays in the oil's net heat (thesis 260 of 780 kJ)."

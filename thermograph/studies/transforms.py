@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import sympy as sp
+from sympy.core.function import AppliedUndef
 
 from thermograph.errors import GraphError
 from thermograph.graph.elements import Friction, Link, temperature_symbol
@@ -127,6 +128,50 @@ def piston_terms(g) -> list[str]:
     if not out:
         raise GraphError("no piston friction terms: expected reciprocating friction rows whose viscosity node is "
                          "a solid (the mid-stroke liner)", location=f"engine {g.name}")
+    return out
+
+
+#: The PNH correlations that say what a term models (Eq. 4.4-4.9 and the legacy Eq. 3.27-3.32), for engines
+#: whose friction terms all take the bulk oil's viscosity and so cannot be told apart by their viscosity node.
+PISTON_CORRELATIONS = frozenset({"piston_skirt_fmep", "piston_ring_fmep", "ring_gas_loading_fmep"})
+BEARING_CORRELATIONS = frozenset({"crankshaft_main_bearing_fmep", "big_end_bearing_fmep"})
+
+
+def _calls(expr) -> set[str]:
+    return {type(f).__name__ for f in sp.sympify(expr).atoms(AppliedUndef)}
+
+
+def local_friction(g) -> bool:
+    """Whether the engine has the local-temperature friction model (Chapter 4): piston terms at a liner (solid)
+    node and bearing terms at a film node."""
+    films = set(film_nodes(g))
+    return (any(fr.group == "reciprocating" and fr.viscosity_node in g.nodes
+                and g.nodes[fr.viscosity_node].kind == "solid" for fr in g.frictions.values())
+            and any(fr.viscosity_node in films for fr in g.frictions.values()))
+
+
+def piston_assembly_terms(g) -> list[str]:
+    """The piston assembly's friction terms (skirt, rings): :func:`piston_terms` under the local model; under a
+    bulk-oil model the reciprocating terms that call a piston correlation (:data:`PISTON_CORRELATIONS`)."""
+    if local_friction(g):
+        return piston_terms(g)
+    out = [fr.name for fr in g.frictions.values()
+           if fr.group == "reciprocating" and _calls(fr.fmep) & PISTON_CORRELATIONS]
+    if not out:
+        raise GraphError("no piston friction terms: expected reciprocating friction rows at the mid-stroke liner or "
+                         f"calling {', '.join(sorted(PISTON_CORRELATIONS))}", location=f"engine {g.name}")
+    return out
+
+
+def journal_bearing_terms(g) -> list[str]:
+    """The main and big-end bearings' friction terms: :func:`bearing_terms` under the local model; under a
+    bulk-oil model the terms that call a bearing correlation (:data:`BEARING_CORRELATIONS`)."""
+    if local_friction(g):
+        return bearing_terms(g)
+    out = [fr.name for fr in g.frictions.values() if _calls(fr.fmep) & BEARING_CORRELATIONS]
+    if not out:
+        raise GraphError("no bearing friction terms: expected friction rows at a bearing film or calling "
+                         f"{', '.join(sorted(BEARING_CORRELATIONS))}", location=f"engine {g.name}")
     return out
 
 
@@ -466,6 +511,7 @@ def _refresh_friction_signals(old, new) -> None:
 
 __all__ = ["Knob", "StudyEngine", "study_engine", "with_mist_coupling", "bulk_oil_node", "coolant_node", "oil_nodes",
            "mist_links", "jet_links", "oil_cooler_link", "cooler_effectiveness_parameter", "bearing_terms",
-           "main_bearing_terms", "piston_terms", "pump_terms", "liner_node", "film_nodes", "with_oil_heater",
+           "main_bearing_terms", "piston_terms", "piston_assembly_terms", "journal_bearing_terms",
+           "local_friction", "PISTON_CORRELATIONS", "BEARING_CORRELATIONS", "pump_terms", "liner_node", "film_nodes", "with_oil_heater",
            "without_mist_coupling", "with_friction_scale", "with_pump_factors", "with_viscosity_offset",
            "with_bulk_oil_viscosity", "with_imposed_coolant", "with_capacity_scales", "with_jet_coupling"]

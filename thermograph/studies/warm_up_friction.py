@@ -7,7 +7,9 @@ at 25 degC and, with the test cell at 20 degC too, from 20 degC (the thesis's
 its FMEP at t = 0 [kPa], fully warm its FMEP at the end of the warm-up; the
 reduction is start minus end [kPa], the ratio start / end [x]. The piston
 assembly is the reciprocating terms whose viscosity is set at the mid-stroke
-liner (skirt and rings; the big ends are the rest of the reciprocating group). A
+liner (skirt and rings; the big ends are the rest of the reciprocating group), or,
+in an engine with the bulk-oil friction model, those that call the PNH piston
+skirt and ring correlations. A
 group's half-fall time is the first time its excess over the fully warm value
 falls to half the excess at the start [s]. The fully warm rubbing FMEP is the
 sum of every group but the pumps (``auxiliary``) in the steady state at 2000
@@ -17,7 +19,9 @@ viscosity ratios (Section 3.9), reads the friction law apart from the fully warm
 temperatures it runs at [kPa].
 The share of the bearing films' friction heat the oil carries off in a window of
 the 25 degC warm-up is one minus the heat the films conduct to the metal over the
-friction heat dissipated in them, both integrated over the window [%].
+friction heat dissipated in them, both integrated over the window [%] (an engine
+without film nodes, whose bearing heat goes straight into an oil node, has no such
+rows).
 """
 
 from __future__ import annotations
@@ -28,7 +32,7 @@ from thermograph.errors import GraphError
 from thermograph.studies.plotting import time_lines
 from thermograph.studies.runner import (KELVIN, PUMP_GROUP, StudyResult, Timer, interpolate_crossing, node_heat,
                                         percent, thesis_row)
-from thermograph.studies.transforms import film_nodes, piston_terms, with_reference_viscosity
+from thermograph.studies.transforms import film_nodes, piston_assembly_terms, with_reference_viscosity
 
 NAME = "warm-up-friction"
 SPEED_RPM, TORQUE_NM, SECONDS = 2000.0, 30.0, 2400.0
@@ -71,7 +75,8 @@ def study(ctx) -> StudyResult:
     g = ctx.graph
     model = ctx.study_model()
     cycle = f"fixed:{SPEED_RPM:g}:{TORQUE_NM:g}:{SECONDS:g}"
-    pistons = piston_terms(g)
+    pistons = piston_assembly_terms(g)
+    films = bool(film_nodes(g))
     groups = _groups(g)
     if "crankshaft" not in groups:
         raise GraphError("study warm-up-friction compares the crankshaft group with the piston assembly, but no "
@@ -94,9 +99,10 @@ def study(ctx) -> StudyResult:
                           ratio[degC] - piston[0] / piston[-1], "x"),
                      _row("piston assembly minus crankshaft reduction", drop[degC] - (crank[0] - crank[-1]), "kPa"),
                      _row("crankshaft minus piston assembly half-fall time",
-                          _half_fall_time(d.time, crank) - _half_fall_time(d.time, piston), "s"),
-                     _row("bearing friction heat carried off by the oil, first minute", to_oil[0], "%"),
-                     _row("bearing friction heat carried off by the oil, last minute", to_oil[1], "%")]
+                          _half_fall_time(d.time, crank) - _half_fall_time(d.time, piston), "s")]
+            if films:
+                rows += [_row("bearing friction heat carried off by the oil, first minute", to_oil[0], "%"),
+                         _row("bearing friction heat carried off by the oil, last minute", to_oil[1], "%")]
         for grp in groups:
             y = d.series(f"FMEP:{grp}")
             table_rows.append([f"{grp} ({degC:g} degC start)", y[0], y[-1], y[0] / y[-1] if y[-1] else None,
@@ -124,9 +130,11 @@ def study(ctx) -> StudyResult:
                f"the piston assembly by {drop[25.0]:.0f} and {drop[20.0]:.0f} kPa (thesis 0.7 bar). Fully warm the "
                f"rubbing FMEP is {rubbing:.1f} kPa (thesis 0.56 bar; {rubbing_ref:.1f} kPa with every viscosity at "
                f"90 degC), {total:.1f} kPa with the pumps; "
-               f"the piston assembly has {percent(piston_hot, rubbing):.0f} % of it (thesis 44 %). The bearing "
-               f"films give the oil {to_oil[0]:.0f} % of their friction heat in the first minute and "
-               f"{to_oil[1]:.0f} % in the last (thesis, after Jarrier: 20 % at start, 90 % after 40 minutes).")
+               f"the piston assembly has {percent(piston_hot, rubbing):.0f} % of it (thesis 44 %). "
+               + (f"The bearing films give the oil {to_oil[0]:.0f} % of their friction heat in the first minute and "
+                  f"{to_oil[1]:.0f} % in the last (thesis, after Jarrier: 20 % at start, 90 % after 40 minutes)."
+                  if films else "The engine has no bearing film nodes: its bearing friction heat goes straight into "
+                                "the oil."))
     plots = {"friction": time_lines(d25.time, {grp: d25.series(f"FMEP:{grp}") for grp in groups}
                                     | {"piston assembly": _piston(d25, pistons)},
                                     "FMEP [kPa]", "friction groups in a 2000 rev/min warm-up (thesis Fig. 4.16)")}
