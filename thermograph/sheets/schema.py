@@ -221,6 +221,10 @@ SHEETS: tuple[Sheet, ...] = (
 )
 
 BY_NAME = {s.name: s for s in SHEETS}
+#: Rows per sheet: the reader refuses more, the writer's drop-down validation covers as many.
+MAX_ROWS = 20000
+#: Excel refuses these as defined names (R1C1 row and column references).
+EXCEL_RESERVED = ("r", "c")
 #: Sheets the reader ignores (documentation written by the template).
 IGNORED = ("Functions", "README")
 
