@@ -274,3 +274,13 @@ def test_piston_and_bearing_terms_under_the_bulk_oil_model_are_found_by_their_co
         del no_pistons.frictions[n]
     with pytest.raises(GraphError, match="no piston friction terms"):
         tf.piston_assembly_terms(no_pistons)
+
+
+def test_local_temperature_names_every_liner_it_warms(viper_graph):
+    # the +10 K goes on every piston term's viscosity temperature: one liner in the single-cylinder layout, one
+    # per cylinder in multi mode (where the verdict had named only the first)
+    from thermograph.engine.viper import viper_engine
+    from thermograph.studies.local_temperature import _liners
+    assert _liners(viper_graph) == "liner_mid"
+    assert _liners(viper_engine(cylinders="multi")) == \
+        "4 liners' (liner_mid_c1, liner_mid_c2, liner_mid_c3, liner_mid_c4)"

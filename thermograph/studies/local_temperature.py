@@ -17,7 +17,7 @@ from __future__ import annotations
 from thermograph.errors import GraphError
 from thermograph.studies.plotting import time_lines
 from thermograph.studies.runner import StudyResult, Timer, percent, thesis_row
-from thermograph.studies.transforms import bulk_oil_node, liner_node, local_friction
+from thermograph.studies.transforms import bulk_oil_node, local_friction, piston_terms, temperature_nodes
 
 NAME = "local-temperature"
 SPEED_RPM, TORQUE_NM, SECONDS = 2000.0, 30.0, 1500.0
@@ -26,6 +26,12 @@ OFFSET_K = 10.0
 
 def _row(q, v, u):
     return thesis_row(NAME, q, v, u)
+
+
+def _liners(g) -> str:
+    """The node or nodes whose temperature the piston terms' viscosity follows (one per cylinder in multi mode)."""
+    nodes = temperature_nodes(g, piston_terms(g))
+    return nodes[0] if len(nodes) == 1 else f"{len(nodes)} liners' ({', '.join(nodes)})"
 
 
 def study(ctx) -> StudyResult:
@@ -56,7 +62,7 @@ def study(ctx) -> StudyResult:
              [[grp, base.groups_J[grp] / 1e3, liner.groups_J[grp] / 1e3, bear.groups_J[grp] / 1e3]
               for grp in groups])
     verdict = (f"In a {SECONDS:g} s warm-up at {SPEED_RPM:g} rev/min and {TORQUE_NM:g} N m, +10 K on the "
-               f"viscosity temperature of the {liner_node(g)} terms cuts friction work by {r_l:.2f} %, +10 K on the "
+               f"viscosity temperature of the {_liners(g)} terms cuts friction work by {r_l:.2f} %, +10 K on the "
                f"bearing oil by {r_b:.2f} % (thesis 2.3 % and 1.2 %): the liner is "
                f"{'the better' if r_l > r_b else 'not the better'} place to raise temperature.")
     plots = {"friction": time_lines(base.time, {"normal": base.series("FMEP:total"),

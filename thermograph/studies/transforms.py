@@ -183,17 +183,15 @@ def pump_terms(g) -> list[str]:
     return out
 
 
-def liner_node(g) -> str:
-    """The node that sets the piston terms' viscosity (the mid-stroke liner)."""
-    nodes = {g.frictions[n].viscosity_node for n in piston_terms(g)}
-    if "liner_mid" in nodes:
-        return "liner_mid"
-    return sorted(nodes)[0]
-
-
 def _node_temperatures(g, expr) -> set[sp.Symbol]:
     names = {f"T_{n}" for n in g.nodes}
     return {s for s in sp.sympify(expr).free_symbols if s.name in names}
+
+
+def temperature_nodes(g, terms) -> list[str]:
+    """The nodes whose temperatures the FMEP of ``terms`` reads (their viscosity temperatures: one liner, or in
+    multi mode every cylinder's, averaged), sorted."""
+    return sorted({s.name[2:] for n in terms for s in _node_temperatures(g, g.frictions[n].fmep)})
 
 
 def _new_parameter(g, name, value, unit, description):
@@ -512,6 +510,6 @@ def _refresh_friction_signals(old, new) -> None:
 __all__ = ["Knob", "StudyEngine", "study_engine", "with_mist_coupling", "bulk_oil_node", "coolant_node", "oil_nodes",
            "mist_links", "jet_links", "oil_cooler_link", "cooler_effectiveness_parameter", "bearing_terms",
            "main_bearing_terms", "piston_terms", "piston_assembly_terms", "journal_bearing_terms",
-           "local_friction", "PISTON_CORRELATIONS", "BEARING_CORRELATIONS", "pump_terms", "liner_node", "film_nodes", "with_oil_heater",
+           "local_friction", "PISTON_CORRELATIONS", "BEARING_CORRELATIONS", "pump_terms", "temperature_nodes", "film_nodes", "with_oil_heater",
            "without_mist_coupling", "with_friction_scale", "with_pump_factors", "with_viscosity_offset",
            "with_bulk_oil_viscosity", "with_imposed_coolant", "with_capacity_scales", "with_jet_coupling"]
