@@ -84,12 +84,17 @@ def test_table_4_1_constants_are_rows_and_move_their_terms(model):
     assert float(twice["FMEP:piston_rings"]) == pytest.approx(float(base["FMEP:piston_rings"]), rel=1e-12)
 
 
-@pytest.mark.xfail(strict=True, reason="measured: fully warm rubbing FMEP at 2000 rev/min, 30 N m is 38.7 kPa against "
-                                       "the thesis's 56 kPa (-31 %): the Table 4.1 revised constants give 46.2 kPa at "
+@pytest.mark.xfail(strict=True, reason="measured: from a hot start (the steady state at 2000 rev/min, 30 N m, test "
+                                       "cell at the workbook's 25 degC) the rubbing FMEP is 38.6 kPa against the "
+                                       "thesis's 56 kPa (-31 %): the Table 4.1 revised constants give 46.2 kPa at "
                                        "90 degC (physics tests) and the fully warm local temperatures (liner 111 degC, "
                                        "film 110 degC) lower it further; see the issue note")
-def test_rubbing_friction_within_15_percent_of_thesis(warmup):
-    rubbing = float(warmup.observables["FMEP:rubbing"][-1])
+def test_rubbing_friction_within_15_percent_of_thesis(model):
+    # issue 4: "from a hot start at 2000 rpm and light load (30 N m)", the thesis's 0.56 bar (Section 7.1)
+    sched = Schedule.from_cycle(get_cycle("fixed:2000:30:60"))
+    sched.signals["T_amb"] = 298.15
+    hot = simulate(model, sched, start="hot")
+    rubbing = float(hot.observables["FMEP:rubbing"][0])
     assert rubbing == pytest.approx(56.0, rel=0.15)
 
 
