@@ -45,10 +45,11 @@ def _schedule(model, cycle_spec: str, start: str, ambient_degC: float = DEFAULT_
     """The cycle, its schedule and the start. A start in degC is a soak: the test cell at that temperature too,
     unless ``cell_degC`` (--ambient) sets the cell apart (a warm engine restarted in a 25 degC cell)."""
     from thermograph.engine.cycles import get_cycle
+    from thermograph.engine.vehicle import vehicle_of
     from thermograph.simulate import Schedule
     from thermograph.simulate.results import T_MAX, T_MIN
     try:
-        cycle = get_cycle(cycle_spec)
+        cycle = get_cycle(cycle_spec, vehicle=vehicle_of(model.graph))
     except ThermographError as exc:
         if cycle_cell is None:  # --cycle: the message names the cycle
             raise
@@ -79,9 +80,10 @@ def _with_cycle_boundaries(graph, cycle_spec: str, cycle_cell: str | None):
     coolant to its trace (:func:`thermograph.studies.transforms.with_imposed_coolant`, as the bulk-vs-local study
     does). Returns the graph and the name of the imposed column, or None."""
     from thermograph.engine.cycles import get_cycle
+    from thermograph.engine.vehicle import vehicle_of
     from thermograph.studies.transforms import with_imposed_coolant
     try:
-        cycle = get_cycle(cycle_spec)
+        cycle = get_cycle(cycle_spec, vehicle=vehicle_of(graph))
     except ThermographError:
         return graph, None  # _schedule reports it with its cell
     if "T_coolant_imposed" not in cycle:

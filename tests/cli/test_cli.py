@@ -236,3 +236,29 @@ def test_a_failed_command_leaves_no_empty_folder_it_made(tmp_path, capsys, monke
     (tmp_path / "kept" / "sweep").mkdir()  # an existing (empty) output folder is the user's: kept
     assert main(bad + ["--out", str(tmp_path / "kept" / "sweep")]) == 2
     assert (tmp_path / "kept" / "sweep").is_dir()
+
+
+def test_a_workbooks_vehicle_sets_the_nedc_based_cycles(tmp_path, capsys):
+    # Operating vehicle_* rows describe the car the aNEDC is computed for; the run's brake work is that cycle's
+    # (2 pi N/60 T integrated), less than for the VIPER's heavier Jaguar XF, and summary.json names the car
+    import numpy as np
+
+    from thermograph.engine.cycles import get_cycle
+    from thermograph.engine.demo import demo_engine
+    from thermograph.engine.vehicle import VIPER_XF, vehicle_from_operating
+    from thermograph.sheets.workbook import read_workbook, write_workbook
+    g = demo_engine()
+    op = {"vehicle_name": "a 1300 kg test car", "vehicle_mass_kg": 1300}
+    g.metadata["operating"] = dict(op)
+    path = write_workbook(g, tmp_path / "car.xlsx")
+    assert read_workbook(path).metadata["operating"].items() >= op.items()  # the rows round-trip
+    assert main(["run", str(path), "--cycle", "anedc", "--out", str(tmp_path / "car"), "--quiet"]) == 0
+    assert main(["run", "demo", "--cycle", "anedc", "--out", str(tmp_path / "xf"), "--quiet"]) == 0
+    car, xf = (json.loads((tmp_path / d / "summary.json").read_text()) for d in ("car", "xf"))
+    assert car["vehicle"] == "a 1300 kg test car" and xf["vehicle"] == VIPER_XF.name
+    cycle = get_cycle("anedc", vehicle=vehicle_from_operating(op))
+    t = np.arange(0.0, cycle.t_end + 0.01, 0.05)
+    expected = np.trapezoid(2 * np.pi * cycle.value("N", t) / 60 * np.maximum(cycle.value("torque", t), 0), t) / 1e3
+    assert car["energy"]["brake"] == pytest.approx(expected, rel=2e-3)
+    assert car["energy"]["brake"] < 0.9 * xf["energy"]["brake"]
+    assert "for a 1300 kg test car" in (tmp_path / "car" / "report.html").read_text()

@@ -115,3 +115,52 @@ def test_sources_document_every_chosen_constant():
                 "shift_rule", "full_load"):
         assert VIPER_XF.sources.get(key), key
     assert math.isclose(VIPER_XF.idle_torque, 30.0)
+
+
+# ------------------------------------------------------------------------------- a workbook's own vehicle
+def test_workbook_vehicle_keys_replace_their_fields_and_scale_the_shift_rules_full_load():
+    from thermograph.engine.vehicle import vehicle_from_operating
+    assert vehicle_from_operating({"cycle": "anedc", "max_torque_Nm": 340}) is None  # no vehicle_* key: the XF
+    v = vehicle_from_operating({"vehicle_mass_kg": 1250, "vehicle_gear_ratios": "4.2; 2.4; 1.6; 1.2; 0.95",
+                                "vehicle_wheel_radius_m": "0.31", "max_torque_Nm": 170})
+    assert v.test_mass == 1250.0 and v.gear_ratios == (4.2, 2.4, 1.6, 1.2, 0.95) and v.wheel_radius == 0.31
+    assert v.crr == VIPER_XF.crr and v.final_drive == VIPER_XF.final_drive  # the rest is the XF's
+    # the XF's 150 / 200 / 340 N m curve x 170/340 for a 170 N m engine
+    assert v.full_load_torque == pytest.approx((75.0, 100.0, 170.0))
+    assert "Operating vehicle_mass_kg" in v.sources["test_mass"]
+    with pytest.raises(ThermographError, match=r"Operating vehicle_wheel_radius_m.*0.15-1 m, found 310"):
+        vehicle_from_operating({"vehicle_wheel_radius_m": 310})  # mm typed
+
+
+@pytest.mark.parametrize("name", ["nedc", "anedc", "anedc-stop-start"])
+def test_the_xfs_own_values_through_the_workbook_path_give_the_shipped_cycles(name):
+    # the shipped aNEDC files were generated for VIPER_XF: recomputing them for a copy of it must give them back
+    from thermograph.engine.cycles import get_cycle
+    shipped, again = get_cycle(name), get_cycle(name, vehicle=replace(VIPER_XF, name="a copy"))
+    np.testing.assert_array_equal(shipped.time, again.time)
+    for col in ("N", "torque"):
+        np.testing.assert_allclose(again.columns[col], shipped.columns[col], rtol=0, atol=1e-9)
+
+
+def test_more_rolling_resistance_adds_its_force_at_the_wheels_by_hand():
+    # Where both cars are in the same gear with the converter locked and in traction, the engine speed is the
+    # same and the brake torque differs by dF r / (i_g i_fd eta), dF = dcrr m g: the road load reaches the engine
+    # through the driveline and nothing else changes (the accessory torque P_acc / omega is the same).
+    from thermograph.engine.thesis_cycles import nedc_speed_trace
+    trace = nedc_speed_trace()
+    v = trace.columns["speed_auto_kmh"] / 3.6
+    heavy = replace(VIPER_XF, name="crr 0.013", crr=0.013)
+    a, b = (engine_operating_points(car, trace.time, v) for car in (VIPER_XF, heavy))
+    # in traction: the tyres push (a coasting car whose accessories keep the brake torque positive has the
+    # driveline efficiency the other way, F r eta / i)
+    same = ((a["gear"] == b["gear"]) & (a["gear"] > 0) & (a["locked"] == 1) & (b["locked"] == 1)
+            & (a["tractive_power"] > 0) & (b["tractive_power"] > 0) & (v > 1.0))
+    assert same.sum() > 300  # most of the cycle's driving
+    i = np.asarray(VIPER_XF.gear_ratios)[a["gear"][same].astype(int) - 1] * VIPER_XF.final_drive
+    dF = 0.003 * VIPER_XF.test_mass * 9.80665  # 53.25 N
+    expected = dF * VIPER_XF.wheel_radius / (i * VIPER_XF.driveline_efficiency)
+    np.testing.assert_allclose(b["N"][same], a["N"][same], rtol=1e-12)
+    np.testing.assert_allclose(b["torque"][same] - a["torque"][same], expected, rtol=1e-9)
+    # and the workbook path computes the NEDC with that car (its schedule keeps torque to 0.01 N m)
+    from thermograph.engine.cycles import get_cycle
+    np.testing.assert_allclose(get_cycle("nedc", vehicle=heavy).columns["torque"], b["torque_demand"], atol=0.005)

@@ -125,6 +125,13 @@ CASES = [
      WorkbookError, r"^Operating!A2: unknown Operating key 'ambiant_degC'; did you mean 'ambient_degC'\?"),
     ("rated speed not a number", lambda s: s.update(Operating=[["key", "value"], ["max_speed_rpm", "fast"]]),
      WorkbookError, r"^Operating!B2: expected the highest engine speed in rev/min \(a number > 0\), found 'fast'"),
+    ("vehicle wheel radius in mm", lambda s: s.update(Operating=[["key", "value"], ["vehicle_wheel_radius_m", 310]]),
+     WorkbookError, r"^Operating!B2: expected the vehicle's dynamic rolling radius of the driven tyres in 0.15-1 m, "
+                    r"found 310"),
+    ("vehicle gear ratios rising", lambda s: s.update(Operating=[["key", "value"],
+                                                                 ["vehicle_gear_ratios", "3.1; 1.9; 2.4"]]),
+     WorkbookError, r"^Operating!B2: expected the gearbox ratios .*falling from first gear, separated by ';', "
+                    r"found '3.1; 1.9; 2.4'"),
     ("negative friction", lambda s: s.update(
         Parameters=s["Parameters"] + [["V_d", 0.002]], Operating=[["key", "value"], ["displacement", "V_d"]],
         Friction=[["name", "group", "fmep [kPa]", "heat_to"], ["neg", "auxiliary", -20, "m1"]]),

@@ -36,6 +36,7 @@ module callers use.
 
 from __future__ import annotations
 
+import functools
 import math
 from pathlib import Path
 
@@ -121,7 +122,17 @@ def parse_fixed(spec: str) -> DriveCycle:
 # Registry and statistics
 # ---------------------------------------------------------------------------
 
-def get_cycle(spec) -> DriveCycle:
+@functools.lru_cache(maxsize=8)
+def _for_vehicle(name: str, vehicle) -> DriveCycle:
+    """An NEDC-based cycle computed for ``vehicle`` (the shipped files are the VIPER's Jaguar XF's)."""
+    base = nedc(vehicle)
+    if name == "nedc":
+        return base
+    cycle = anedc(base)
+    return cycle if name == "anedc" else stop_start(cycle)
+
+
+def get_cycle(spec, vehicle=None) -> DriveCycle:
     """A cycle by name, ``fixed:RPM:NM:SECONDS`` or CSV path.
 
     Parameters
@@ -130,6 +141,10 @@ def get_cycle(spec) -> DriveCycle:
         ``"nedc"``, ``"anedc"``, ``"anedc-stop-start"``, ``"plunge"``,
         ``"fixed:2000:30:2400"``, a path to a CSV file, or a DriveCycle
         (returned as is).
+    vehicle
+        The :class:`~thermograph.engine.vehicle.Vehicle` the NEDC-based cycles are computed for (a workbook's,
+        :func:`~thermograph.engine.vehicle.vehicle_of`); None for the VIPER's Jaguar XF, whose cycles are the
+        shipped files. Other cycles do not depend on it.
 
     Raises
     ------
@@ -145,6 +160,8 @@ def get_cycle(spec) -> DriveCycle:
         raise ThermographError(f"a cycle is a name, fixed:RPM:NM:SECONDS or a CSV path, got {spec!r}")
     key = spec.strip()
     low = key.lower()
+    if vehicle is not None and low in ("nedc", "anedc", "anedc-stop-start"):
+        return _for_vehicle(low, vehicle)
     if low == "nedc":
         return nedc()
     if low in SHIPPED:

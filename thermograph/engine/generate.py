@@ -143,5 +143,6 @@ def generate(like: str = "viper", changes: dict[str, float] | None = None, *, na
         notes.append(f"rated range {speed:.0f} rev/min, {torque:.0f} N m (the VIPER's mean piston speed and "
                      f"full-load BMEP; --max-speed, --max-torque or the Operating sheet to change)")
     notes.append("kept from the shipped engine: the Table 4.1 friction and pump constants, the gas-side "
-                 "constants, the thermostat and the aNEDC's vehicle")
+                 "constants, the thermostat and the aNEDC's vehicle (the VIPER's Jaguar XF; Operating rows "
+                 "vehicle_mass_kg, vehicle_gear_ratios ... describe another car)")
     return g, notes

@@ -451,3 +451,54 @@ VIPER_XF = Vehicle(
                      "low-speed torque. Used by the shift rule only.",
     },
 )
+
+
+def vehicle_from_operating(op: dict, base: Vehicle = VIPER_XF) -> Vehicle | None:
+    """The vehicle a workbook's Operating sheet describes, or None when it has no ``vehicle_*`` key.
+
+    Each key of :data:`thermograph.sheets.schema.VEHICLE_KEYS` present replaces one field of ``base`` (the
+    VIPER's Jaguar XF); the rest keep its values and sources. The shift rule's full-load curve is ``base``'s
+    scaled to the workbook's rated torque (Operating ``max_torque_Nm``), so a smaller engine is not shifted as if
+    it had the VIPER's 340 N m.
+
+    Parameters
+    ----------
+    op
+        The Operating sheet as read (``graph.metadata["operating"]``).
+    base
+        The vehicle whose values the absent keys keep.
+
+    Raises
+    ------
+    ThermographError
+        A value that is not what its key expects, naming the key.
+    """
+    from dataclasses import replace
+
+    from thermograph.sheets.schema import VEHICLE_KEYS, vehicle_value
+
+    keys = [k for k in VEHICLE_KEYS if k in op]
+    if not keys:
+        return None
+    changes, sources = {}, dict(base.sources)
+    for key in keys:
+        field_name = VEHICLE_KEYS[key][0]
+        try:
+            changes[field_name] = vehicle_value(key, op[key])
+        except ValueError as exc:
+            raise ThermographError(str(exc), f"Operating {key}") from None
+        sources[field_name] = f"{op[key]} (workbook, Operating {key})"
+    rated = op.get("max_torque_Nm")
+    if rated is not None and float(rated) > 0:
+        scale = float(rated) / max(base.full_load_torque)
+        changes["full_load_torque"] = tuple(scale * t for t in base.full_load_torque)
+        sources["full_load"] = (f"{base.name}'s full-load curve x{scale:.3g}, to the workbook's rated "
+                                f"{float(rated):g} N m (Operating max_torque_Nm)")
+    changes.setdefault("name", f"{base.name}, changed by the workbook ({', '.join(keys)})")
+    return replace(base, sources=sources, **changes)
+
+
+def vehicle_of(graph) -> Vehicle | None:
+    """The vehicle of an engine graph read from a workbook (:func:`vehicle_from_operating`), or None."""
+    op = graph.metadata.get("operating") if graph is not None else None
+    return vehicle_from_operating(op) if isinstance(op, dict) else None

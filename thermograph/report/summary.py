@@ -238,6 +238,9 @@ def engine_summary(result, cycle=None, start=None) -> dict:
     if cycle is not None:
         out["cycle"] = getattr(cycle, "name", str(cycle))
         out["phases"] = [[str(a), float(b), float(c)] for a, b, c in getattr(cycle, "phases", ())]
+        if out["cycle"] in ("nedc", "anedc", "anedc-stop-start"):  # the car these cycles were computed for
+            from thermograph.engine.vehicle import VIPER_XF, vehicle_of
+            out["vehicle"] = (vehicle_of(g) or VIPER_XF).name
     if start is not None:
         out["start"] = str(start)
     inputs = dict(zip(model.inputs, result.U))

@@ -54,7 +54,10 @@ Design decisions
   command line's defaults; ``max_speed_rpm`` and ``max_torque_Nm`` (the rated
   range) make ``run`` warn where a cycle leaves it; ``structural`` (``NUM_CYL=4;
   NUM_BEARINGS=5``) names parameters whose values the rows were generated for (a
-  multi-cylinder layout), so that editing one is an error. No other key is accepted.
+  multi-cylinder layout), so that editing one is an error. The optional ``vehicle_*``
+  keys of :data:`VEHICLE_KEYS` describe the car the NEDC-based cycles (``nedc``,
+  ``anedc``, ``anedc-stop-start``) are computed for; without them those cycles are
+  the VIPER's Jaguar XF's (the shipped traces). No other key is accepted.
 - Events: one sheet for switches (``type`` = switch: name, initial,
   description) and events (``type`` = event: name, condition, assign, direction).
 - Standard inputs (N, torque, T_amb) used by a formula are declared
@@ -68,6 +71,7 @@ Design decisions
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass, field
 
@@ -194,7 +198,10 @@ SHEETS: tuple[Sheet, ...] = (
     ), key="key", doc="the oil: Vogel constants used as parameters by vogel(T, oil_A, oil_B, oil_C)"),
     Sheet("Operating", (
         C("key", "name", True, doc="engine, displacement, cycle, start, ambient_degC, hot_start, max_speed_rpm, "
-                                   "max_torque_Nm"),
+                                   "max_torque_Nm, structural; vehicle_mass_kg, vehicle_crr, vehicle_cd, "
+                                   "vehicle_frontal_area_m2, vehicle_wheel_radius_m, vehicle_gear_ratios, "
+                                   "vehicle_final_drive, vehicle_idle_rpm, vehicle_idle_torque_Nm, "
+                                   "vehicle_accessory_power_W, vehicle_name (the car of the NEDC-based cycles)"),
         C("value", "text", True, doc="its value (displacement: name of the swept-volume parameter [m^3])"),
     ), key="key", doc="how the engine is run by default"),
     Sheet("Inputs", (
@@ -219,6 +226,56 @@ SHEETS: tuple[Sheet, ...] = (
     ), doc="named output quantities (fuel flow, exhaust temperature ...); FMEP_total, the sum of every "
            "Friction row's FMEP [kPa], is built in"),
 )
+
+#: Operating keys of the vehicle the NEDC is turned into engine speed and torque for (engine layer,
+#: :func:`thermograph.engine.vehicle.vehicle_from_operating`): key -> (Vehicle field, unit, what it is, lowest,
+#: highest). The ranges catch a slipped unit (a radius in mm, a power in kW), not a design choice. Absent keys keep
+#: the VIPER's Jaguar XF values; ``vehicle_gear_ratios`` is text, ratios from first gear separated by ``;``.
+VEHICLE_KEYS = {
+    "vehicle_name": ("name", "", "what the vehicle is", None, None),
+    "vehicle_mass_kg": ("test_mass", "kg", "test (inertia-class) mass", 300.0, 60000.0),
+    "vehicle_crr": ("crr", "", "rolling resistance coefficient", 0.0, 0.05),
+    "vehicle_cd": ("cd", "", "aerodynamic drag coefficient", 0.05, 2.0),
+    "vehicle_frontal_area_m2": ("frontal_area", "m^2", "frontal area", 0.5, 15.0),
+    "vehicle_wheel_radius_m": ("wheel_radius", "m", "dynamic rolling radius of the driven tyres", 0.15, 1.0),
+    "vehicle_gear_ratios": ("gear_ratios", "", "gearbox ratios from first gear, e.g. 4.714; 3.143; 2.106", 0.3, 10.0),
+    "vehicle_final_drive": ("final_drive", "", "axle ratio", 1.0, 10.0),
+    "vehicle_idle_rpm": ("idle_rpm", "rev/min", "engine idle speed standing in drive", 300.0, 1500.0),
+    "vehicle_idle_torque_Nm": ("idle_torque", "N m", "brake torque at idle standing in drive", 0.0, 500.0),
+    "vehicle_accessory_power_W": ("accessory_power", "W", "accessory and gearbox pump power while driving",
+                                  0.0, 20000.0),
+}
+
+
+
+def vehicle_value(key: str, value):
+    """The Operating value of vehicle key ``key`` as the Vehicle field takes it (str, float or a tuple of gear
+    ratios); ValueError saying what was expected if it is not one."""
+    field, unit, what, lo, hi = VEHICLE_KEYS[key]
+    if lo is None:
+        text = str(value).strip()
+        if not text:
+            raise ValueError(f"expected {what} (text)")
+        return text
+    unit_text = f" {unit}" if unit else ""
+    if key == "vehicle_gear_ratios":
+        parts = [p.strip() for p in str(value).split(";")]
+        try:
+            ratios = tuple(float(p) for p in parts)
+        except ValueError:
+            ratios = ()
+        if not ratios or not all(lo <= r <= hi for r in ratios) or any(b >= a for a, b in zip(ratios, ratios[1:])):
+            raise ValueError(f"expected the {what}: numbers in {lo:g}-{hi:g}, falling from first gear, separated by "
+                             f"';', found {value!r}")
+        return ratios
+    try:
+        x = float(value) if not isinstance(value, bool) else math.nan
+    except (TypeError, ValueError):
+        x = math.nan
+    if not (math.isfinite(x) and lo <= x <= hi):
+        raise ValueError(f"expected the vehicle's {what} in {lo:g}-{hi:g}{unit_text}, found {value!r}")
+    return x
+
 
 BY_NAME = {s.name: s for s in SHEETS}
 #: Rows per sheet: the reader refuses more, the writer's drop-down validation covers as many.

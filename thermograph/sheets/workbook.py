@@ -214,7 +214,7 @@ class _Sheet:
 
 #: The keys of the Operating sheet (the command line's defaults and the engine's name and swept volume).
 OPERATING_KEYS = ("cycle", "start", "ambient_degC", "hot_start", "engine", "displacement", "max_speed_rpm",
-                  "max_torque_Nm", "structural")
+                  "max_torque_Nm", "structural", *schema.VEHICLE_KEYS)
 
 
 class _Reader:
@@ -696,6 +696,12 @@ class _Reader:
                           ("max_torque_Nm", "the full-load brake torque in N m")):
             if key in op and not (number(op[key]) and float(op[key]) > 0):
                 self.problems.add(where(key), f"expected {what} (a number > 0), found {op[key]!r}")
+        for key in schema.VEHICLE_KEYS:
+            if key in op:
+                try:
+                    schema.vehicle_value(key, op[key])
+                except ValueError as exc:
+                    self.problems.add(where(key), str(exc))
         if "hot_start" in op:
             parts = str(op["hot_start"]).split(":")
             if len(parts) != 3 or parts[0] != "fixed" or not all(number(x) for x in parts[1:]):

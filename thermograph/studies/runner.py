@@ -161,7 +161,8 @@ class StudyContext:
 
     def cycle(self, spec: str):
         from thermograph.engine.cycles import get_cycle
-        return get_cycle(spec)
+        from thermograph.engine.vehicle import vehicle_of
+        return get_cycle(spec, vehicle=vehicle_of(self.graph))
 
     def hot_inputs(self, model) -> dict | None:
         """Inputs of the fully warm conditioning point (the workbook's ``hot_start``, e.g. fixed:2000:30)."""

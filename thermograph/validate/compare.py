@@ -98,7 +98,8 @@ def setup_for(meas: Measurements, graph, cycle=None, start=None) -> Setup:
             raise MeasurementError("the file carries no N and torque columns and names no cycle: add the columns, "
                                    "a '# cycle: NAME' line, or give the cycle", where)
         from thermograph.engine.cycles import get_cycle
-        cyc = get_cycle(spec)
+        from thermograph.engine.vehicle import vehicle_of
+        cyc = get_cycle(spec, vehicle=vehicle_of(graph))
         sched = Schedule.from_cycle(cyc)
         signals.update({k: v for k, v in sched.signals.items() if k in ("N", "torque")})
         phases = phases or [tuple(p) for p in cyc.phases]

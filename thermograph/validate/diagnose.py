@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from thermograph.compile import compile_graph
+from thermograph.engine.vehicle import vehicle_of
 from thermograph.errors import ThermographError
 from thermograph.validate import localise, ranking
 from thermograph.validate.batch import BLOCK, Batch
@@ -273,7 +274,7 @@ def _n_eff(r0, data):
 
 
 # ------------------------------------------------------------------------------------------------ experiments
-def _experiment_schedule(spec: str, ambient: float):
+def _experiment_schedule(spec: str, ambient: float, vehicle=None):
     from thermograph.engine.cycles import get_cycle
     from thermograph.simulate import Schedule
     start = "cold"
@@ -284,7 +285,7 @@ def _experiment_schedule(spec: str, ambient: float):
     if "@" in name:
         name, deg = name.split("@")
         T_amb = float(deg) + KELVIN
-    cyc = get_cycle(name)
+    cyc = get_cycle(name, vehicle=vehicle)
     sched = Schedule.from_cycle(cyc)
     sched.signals["T_amb"] = T_amb
     return sched, cyc.t_end, start if start == "hot" else T_amb
@@ -333,7 +334,7 @@ def separating_experiment(graph, fit_a, fit_b, setup, data) -> dict:
     if all(m is not None for m in models):
         specs = [("this test, more signals", setup.schedule, setup.t_end, setup.start)]
         for spec in SEPARATING:
-            sched, t_end, st = _experiment_schedule(spec, setup.ambient)
+            sched, t_end, st = _experiment_schedule(spec, setup.ambient, vehicle_of(graph))
             specs.append((spec, sched, t_end, st))
         for label, sched, t_end, st in specs:
             try:

@@ -204,8 +204,9 @@ def truth_run(base: EngineGraph, case: Case, dt: float = 0.5):
     """The hidden truth simulated with the adaptive solver at tight tolerances (1e-7: about 1 mK), a Result."""
     from thermograph.engine.cycles import get_cycle
     g = hidden_graph(base, case.hidden, case.values)
+    from thermograph.engine.vehicle import vehicle_of
     model = compile_graph(g)
-    cyc = get_cycle(case.cycle)
+    cyc = get_cycle(case.cycle, vehicle=vehicle_of(base))
     sched = Schedule.from_cycle(cyc)
     sched.signals["T_amb"] = case.ambient
     t_eval = np.arange(0.0, cyc.t_end + 1e-9, dt)
