@@ -256,6 +256,7 @@ def test_a_workbooks_vehicle_sets_the_nedc_based_cycles(tmp_path, capsys):
     assert main(["run", "demo", "--cycle", "anedc", "--out", str(tmp_path / "xf"), "--quiet"]) == 0
     car, xf = (json.loads((tmp_path / d / "summary.json").read_text()) for d in ("car", "xf"))
     assert car["vehicle"] == "a 1300 kg test car" and xf["vehicle"] == VIPER_XF.name
+    assert car["vehicle_rows"] == op and "vehicle_rows" not in xf  # what the workbook changed
     cycle = get_cycle("anedc", vehicle=vehicle_from_operating(op))
     t = np.arange(0.0, cycle.t_end + 0.01, 0.05)
     expected = np.trapezoid(2 * np.pi * cycle.value("N", t) / 60 * np.maximum(cycle.value("torque", t), 0), t) / 1e3

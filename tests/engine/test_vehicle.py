@@ -128,6 +128,7 @@ def test_workbook_vehicle_keys_replace_their_fields_and_scale_the_shift_rules_fu
     # the XF's 150 / 200 / 340 N m curve x 170/340 for a 170 N m engine
     assert v.full_load_torque == pytest.approx((75.0, 100.0, 170.0))
     assert "Operating vehicle_mass_kg" in v.sources["test_mass"]
+    assert vehicle_from_operating({"vehicle_cd": "=0.29"}).cd == 0.29  # a formula of numbers, as Excel shows it
     with pytest.raises(ThermographError, match=r"Operating vehicle_wheel_radius_m.*0.15-1 m, found 310"):
         vehicle_from_operating({"vehicle_wheel_radius_m": 310})  # mm typed
 
@@ -164,3 +165,30 @@ def test_more_rolling_resistance_adds_its_force_at_the_wheels_by_hand():
     # and the workbook path computes the NEDC with that car (its schedule keeps torque to 0.01 N m)
     from thermograph.engine.cycles import get_cycle
     np.testing.assert_allclose(get_cycle("nedc", vehicle=heavy).columns["torque"], b["torque_demand"], atol=0.005)
+
+
+def test_the_engines_rated_torque_shapes_the_shift_rule_with_vehicle_rows_or_without():
+    # the full-load curve is the engine's: a 170 N m engine in the XF gets the XF with the curve x0.5, so typing
+    # the XF's own mass changes nothing (the same car, the same cycle)
+    from thermograph.engine.cycles import get_cycle
+    from thermograph.engine.vehicle import vehicle_from_operating
+    alone = vehicle_from_operating({"max_torque_Nm": 170})
+    typed = vehicle_from_operating({"max_torque_Nm": 170, "vehicle_mass_kg": VIPER_XF.test_mass})
+    assert alone.full_load_torque == pytest.approx((75.0, 100.0, 170.0)) == typed.full_load_torque
+    np.testing.assert_array_equal(get_cycle("anedc", vehicle=alone).columns["torque"],
+                                  get_cycle("anedc", vehicle=typed).columns["torque"])
+    # the shift rule then keeps the demand within the engine's full load where the XF's trace did not
+    assert get_cycle("anedc").columns["torque"].max() > 200.0
+    assert get_cycle("anedc", vehicle=alone).columns["torque"].max() <= 170.0
+
+
+def test_another_cars_anedc_keeps_its_own_engine_speeds():
+    # "never reaches 2000rpm" (Section 4.5) is the VIPER's car's: a small car's NEDC needs more at 120 km/h, and
+    # its aNEDC keeps it (smoothing and rate limits only)
+    from thermograph.engine.cycles import get_cycle
+    small = replace(VIPER_XF, name="short-geared", gear_ratios=(3.58, 2.02, 1.35, 1.03, 0.76), final_drive=4.06,
+                    wheel_radius=0.29)
+    base, dyno = get_cycle("nedc", vehicle=small), get_cycle("anedc", vehicle=small)
+    assert base.columns["N"].max() > 3000.0
+    assert dyno.columns["N"].max() == pytest.approx(base.columns["N"].max(), rel=0.02)
+    assert get_cycle("anedc").columns["N"].max() < 2000.0  # the shipped XF trace

@@ -128,6 +128,13 @@ CASES = [
     ("vehicle wheel radius in mm", lambda s: s.update(Operating=[["key", "value"], ["vehicle_wheel_radius_m", 310]]),
      WorkbookError, r"^Operating!B2: expected the vehicle's dynamic rolling radius of the driven tyres in 0.15-1 m, "
                     r"found 310"),
+    ("vehicle accessory power in kW", lambda s: s.update(Operating=[["key", "value"],
+                                                                    ["vehicle_accessory_power_W", 0.95]]),
+     WorkbookError, r"^Operating!B2: expected the vehicle's accessory .* in W, found 0.95: 0.95 kW is 950 W"),
+    ("vehicle name blank", lambda s: s.update(Operating=[["key", "value"], ["vehicle_name", "   "]]),
+     WorkbookError, r"^Operating!B2: the cell is empty: expected what the vehicle is"),
+    ("vehicle formula naming a parameter", lambda s: s.update(Operating=[["key", "value"], ["vehicle_cd", "=BORE"]]),
+     WorkbookError, r"^Operating!B2: a formula in the Operating sheet may hold numbers only"),
     ("vehicle gear ratios rising", lambda s: s.update(Operating=[["key", "value"],
                                                                  ["vehicle_gear_ratios", "3.1; 1.9; 2.4"]]),
      WorkbookError, r"^Operating!B2: expected the gearbox ratios .*falling from first gear, separated by ';', "

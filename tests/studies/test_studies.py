@@ -196,9 +196,20 @@ def test_cvh_cooler_sweep_moves_piston_and_bearing_friction_with_the_bulk_oil(cv
     assert np.sign(dWp) == np.sign(dWb) == -np.sign(dT)
 
 
-def test_studies_of_the_local_model_refuse_a_bulk_oil_engine_saying_why(cvh_ctx):
-    with pytest.raises(GraphError, match="bulk-oil model.*not two places to warm"):
+def test_studies_of_the_local_model_refuse_a_bulk_oil_engine_saying_why(cvh_ctx, tmp_path, monkeypatch):
+    from thermograph.studies import registry
+    from thermograph.studies.runner import NotApplicable
+    with pytest.raises(NotApplicable, match="bulk-oil model.*not two places to warm"):
         run_study("local-temperature", cvh_ctx.graph, ctx=cvh_ctx)
+    with pytest.raises(NotApplicable, match="already take the viscosity of sump.*the two would be one"):
+        run_study("bulk-vs-local", cvh_ctx.graph, ctx=cvh_ctx)
+    # in 'all' they are pages saying why, not failures (the other studies are left out here: minutes on the CVH)
+    monkeypatch.setattr(registry, "STUDIES", {n: registry.STUDIES[n] for n in ("local-temperature", "bulk-vs-local")})
+    results = run_study("all", cvh_ctx.graph, tmp_path, ctx=cvh_ctx, writer=write_study)
+    assert [r.applicable for r in results] == [False, False]
+    doc = json.loads((tmp_path / "bulk-vs-local" / "study.json").read_text())
+    assert doc["applicable"] is False and doc["verdict"].startswith("Not applicable to ") and doc["rows"] == []
+    assert "not two places to warm" in (tmp_path / "local-temperature" / "study.html").read_text()
 
 
 def test_cvh_warm_up_friction_runs_without_film_rows(cvh_ctx):

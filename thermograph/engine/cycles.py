@@ -128,7 +128,7 @@ def _for_vehicle(name: str, vehicle) -> DriveCycle:
     base = nedc(vehicle)
     if name == "nedc":
         return base
-    cycle = anedc(base)
+    cycle = anedc(base, max_rpm=None)  # the thesis's N < 2000 rpm is the VIPER's car's, not this one's
     return cycle if name == "anedc" else stop_start(cycle)
 
 
@@ -247,7 +247,8 @@ def beyond_rated(cycle: DriveCycle, max_speed_rpm=None, max_torque_Nm=None,
         if over.any():
             out.append(f"{subject} {col} up to {x.max():g} {unit}, beyond the engine's rated "
                        f"{float(limit):g} {unit} (Operating {what}), for {max(float(dt[over].sum()), 0.0):g} s "
-                       f"from t = {t[over][0]:g} s: the correlations are extrapolated there")
+                       f"from t = {t[over][0]:g} s: the engine could not follow the cycle there, and the run "
+                       f"extrapolates the correlations to do it")
     if "N" in cycle and "torque" in cycle:  # a stopped engine turns nothing: the demand is a slip of the trace
         N, M = (np.asarray(cycle.columns[c], dtype=float) for c in ("N", "torque"))
         stopped = (N <= 0.0) & (M > 0.0)

@@ -35,6 +35,7 @@ Everything here is NumPy; the functions accept arrays and return arrays.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -454,12 +455,13 @@ VIPER_XF = Vehicle(
 
 
 def vehicle_from_operating(op: dict, base: Vehicle = VIPER_XF) -> Vehicle | None:
-    """The vehicle a workbook's Operating sheet describes, or None when it has no ``vehicle_*`` key.
+    """The vehicle a workbook's Operating sheet describes, or None when it is ``base`` itself.
 
     Each key of :data:`thermograph.sheets.schema.VEHICLE_KEYS` present replaces one field of ``base`` (the
-    VIPER's Jaguar XF); the rest keep its values and sources. The shift rule's full-load curve is ``base``'s
-    scaled to the workbook's rated torque (Operating ``max_torque_Nm``), so a smaller engine is not shifted as if
-    it had the VIPER's 340 N m.
+    VIPER's Jaguar XF); the rest keep its values and sources. The shift rule's full-load curve is the engine's,
+    not the car's: ``base``'s scaled to the workbook's rated torque (Operating ``max_torque_Nm``), so a smaller
+    engine is not shifted as if it had the VIPER's 340 N m, with vehicle rows or without. None (the shipped
+    cycles) when there is no vehicle row and the rated torque is ``base``'s.
 
     Parameters
     ----------
@@ -478,7 +480,13 @@ def vehicle_from_operating(op: dict, base: Vehicle = VIPER_XF) -> Vehicle | None
     from thermograph.sheets.schema import VEHICLE_KEYS, vehicle_value
 
     keys = [k for k in VEHICLE_KEYS if k in op]
-    if not keys:
+    try:  # the reader has checked it is a number > 0 where given (typed as text, it is still one)
+        rated = float(op["max_torque_Nm"]) if not isinstance(op.get("max_torque_Nm"), bool) else None
+    except (KeyError, TypeError, ValueError):
+        rated = None
+    rated = rated if rated is not None and math.isfinite(rated) and rated > 0 else None
+    full = max(base.full_load_torque)
+    if not keys and (rated is None or abs(rated - full) <= 1e-9 * full):
         return None
     changes, sources = {}, dict(base.sources)
     for key in keys:
@@ -488,13 +496,13 @@ def vehicle_from_operating(op: dict, base: Vehicle = VIPER_XF) -> Vehicle | None
         except ValueError as exc:
             raise ThermographError(str(exc), f"Operating {key}") from None
         sources[field_name] = f"{op[key]} (workbook, Operating {key})"
-    rated = op.get("max_torque_Nm")
-    if rated is not None and float(rated) > 0:
-        scale = float(rated) / max(base.full_load_torque)
+    if rated is not None and abs(rated - full) > 1e-9 * full:
+        scale = rated / full
         changes["full_load_torque"] = tuple(scale * t for t in base.full_load_torque)
         sources["full_load"] = (f"{base.name}'s full-load curve x{scale:.3g}, to the workbook's rated "
-                                f"{float(rated):g} N m (Operating max_torque_Nm)")
-    changes.setdefault("name", f"{base.name}, changed by the workbook ({', '.join(keys)})")
+                                f"{rated:g} N m (Operating max_torque_Nm)")
+    changed = keys + (["full-load curve"] if "full_load_torque" in changes else [])
+    changes.setdefault("name", f"{base.name}, changed by the workbook ({', '.join(changed)})")
     return replace(base, sources=sources, **changes)
 
 

@@ -240,7 +240,12 @@ def engine_summary(result, cycle=None, start=None) -> dict:
         out["phases"] = [[str(a), float(b), float(c)] for a, b, c in getattr(cycle, "phases", ())]
         if out["cycle"] in ("nedc", "anedc", "anedc-stop-start"):  # the car these cycles were computed for
             from thermograph.engine.vehicle import VIPER_XF, vehicle_of
+            from thermograph.sheets.schema import VEHICLE_KEYS
             out["vehicle"] = (vehicle_of(g) or VIPER_XF).name
+            op = g.metadata.get("operating") if isinstance(g.metadata.get("operating"), dict) else {}
+            rows = {k: op[k] for k in (*VEHICLE_KEYS, "max_torque_Nm") if k in op}
+            if vehicle_of(g) is not None:  # what the workbook changed; the rest is the XF's
+                out["vehicle_rows"] = rows
     if start is not None:
         out["start"] = str(start)
     inputs = dict(zip(model.inputs, result.U))

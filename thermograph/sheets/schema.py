@@ -248,15 +248,32 @@ VEHICLE_KEYS = {
 
 
 
+def _constant_formula(value):
+    """A formula of numbers alone (``=0.29``, ``=1810*0.98``) as a float; the value itself otherwise. Operating
+    values are not parameters, so a formula there may not name one."""
+    if not (isinstance(value, str) and value.strip().startswith("=")):
+        return value
+    from thermograph.errors import ExpressionError
+    from thermograph.sheets.formula import parse_formula
+    try:
+        e = parse_formula(value, names={})
+    except ExpressionError:
+        raise ValueError(f"a formula in the Operating sheet may hold numbers only (its values are not "
+                         f"parameters), found {value!r}") from None
+    if not e.is_Number:
+        raise ValueError(f"a formula in the Operating sheet must give a number, found {value!r}")
+    return float(e)
+
+
 def vehicle_value(key: str, value):
     """The Operating value of vehicle key ``key`` as the Vehicle field takes it (str, float or a tuple of gear
     ratios); ValueError saying what was expected if it is not one."""
     field, unit, what, lo, hi = VEHICLE_KEYS[key]
+    if value is None or (isinstance(value, str) and not value.strip()):
+        raise ValueError(f"the cell is empty: expected {'the vehicle' + chr(39) + 's ' if lo is not None else ''}"
+                         f"{what}{f' [{unit}]' if unit else ''}; delete the row to keep the default car's value")
     if lo is None:
-        text = str(value).strip()
-        if not text:
-            raise ValueError(f"expected {what} (text)")
-        return text
+        return str(value).strip()
     unit_text = f" {unit}" if unit else ""
     if key == "vehicle_gear_ratios":
         parts = [p.strip() for p in str(value).split(";")]
@@ -268,12 +285,15 @@ def vehicle_value(key: str, value):
             raise ValueError(f"expected the {what}: numbers in {lo:g}-{hi:g}, falling from first gear, separated by "
                              f"';', found {value!r}")
         return ratios
+    value = _constant_formula(value)
     try:
         x = float(value) if not isinstance(value, bool) else math.nan
     except (TypeError, ValueError):
         x = math.nan
     if not (math.isfinite(x) and lo <= x <= hi):
         raise ValueError(f"expected the vehicle's {what} in {lo:g}-{hi:g}{unit_text}, found {value!r}")
+    if key == "vehicle_accessory_power_W" and 0 < x < 20:  # no car's accessories draw a few watts: kW typed
+        raise ValueError(f"expected the vehicle's {what} in W, found {value!r}: {x:g} kW is {1000 * x:g} W")
     return x
 
 

@@ -16,8 +16,8 @@ from __future__ import annotations
 import numpy as np
 
 from thermograph.studies.plotting import time_lines
-from thermograph.studies.runner import StudyResult, Timer, thesis_row
-from thermograph.studies.transforms import coolant_node
+from thermograph.studies.runner import NotApplicable, StudyResult, Timer, thesis_row
+from thermograph.studies.transforms import bulk_oil_node, coolant_node, local_friction
 
 NAME = "bulk-vs-local"
 CYCLE = "plunge"
@@ -50,6 +50,11 @@ def response(t, F, t0) -> tuple[float, float]:
 
 def study(ctx) -> StudyResult:
     clock = Timer()
+    if not local_friction(ctx.graph):
+        raise NotApplicable(f"study {NAME} compares the local-temperature friction model with the same engine's "
+                            "friction at the bulk oil's viscosity (thesis Figure 4.20); this engine's friction terms "
+                            f"already take the viscosity of {bulk_oil_node(ctx.graph)} (the bulk-oil model), so "
+                            "the two would be one", location=f"engine {ctx.graph.name}")
     cyc = ctx.cycle(CYCLE)
     t0 = plunge_start(cyc)
     se = ctx.study_engine()

@@ -14,9 +14,8 @@ friction work over the 1500 s.
 
 from __future__ import annotations
 
-from thermograph.errors import GraphError
 from thermograph.studies.plotting import time_lines
-from thermograph.studies.runner import StudyResult, Timer, percent, thesis_row
+from thermograph.studies.runner import NotApplicable, StudyResult, Timer, percent, thesis_row
 from thermograph.studies.transforms import bulk_oil_node, local_friction, piston_terms, temperature_nodes
 
 NAME = "local-temperature"
@@ -38,7 +37,7 @@ def study(ctx) -> StudyResult:
     clock = Timer()
     g = ctx.graph
     if not local_friction(g):
-        raise GraphError(f"study {NAME} raises the viscosity temperature of the piston terms at the mid-stroke liner "
+        raise NotApplicable(f"study {NAME} raises the viscosity temperature of the piston terms at the mid-stroke liner "
                          "and of the bearing terms at the bearing film, the local-temperature friction model's "
                          "(thesis Chapter 4); this engine has no friction row at a liner and a film (its terms take "
                          f"the viscosity of {bulk_oil_node(g)}, the bulk-oil model), so there are not two places "

@@ -95,9 +95,11 @@ def study(ctx) -> StudyResult:
     ranked = sorted(shares, key=shares.get, reverse=True)
     jets = shares.get("jets", 0.0)
     nxt = max((v for k, v in shares.items() if k != "jets"), default=0.0)
-    rows = [_row("piston cooling jets share", jets, "%"), _row("jets lead over the next source", jets - nxt, "%"),
-            _row("heat into the oil from its sources", total / 1e3, "kJ"),
-            _row("heat into the oil from the piston cooling jets", cats.get("jets", 0.0) / 1e3, "kJ")]
+    rows = ([_row("piston cooling jets share", jets, "%"), _row("jets lead over the next source", jets - nxt, "%")]
+            if "jets" in cats else [])  # an engine without jets has no lead of theirs to report
+    rows += [_row("heat into the oil from its sources", total / 1e3, "kJ")]
+    if "jets" in cats:
+        rows += [_row("heat into the oil from the piston cooling jets", cats["jets"] / 1e3, "kJ")]
     rows += [_row("valvetrain oil: heat from the structure over friction heat", valvetrain_structure_ratio(d), "x")]
     se = ctx.study_engine()
     off_cats = None

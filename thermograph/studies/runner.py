@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from thermograph.errors import ThermographError
+from thermograph.errors import GraphError, ThermographError
 
 KELVIN = 273.15
 DEFAULT_AMBIENT_DEGC = 25.0
@@ -62,6 +62,11 @@ class RunDigest:
         return self.result.observables[name]
 
 
+class NotApplicable(GraphError):
+    """The study's question does not arise on this engine (a local-temperature comparison on a bulk-oil engine):
+    ``study all`` writes it as a page saying why instead of failing."""
+
+
 @dataclass
 class StudyResult:
     """What a study found: the headline rows of ``study.json``, a detail table, plots and a verdict.
@@ -80,6 +85,8 @@ class StudyResult:
     definitions: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
     seconds: float = 0.0
+    vehicle: str = ""  # the car the NEDC-based cycles were computed for
+    applicable: bool = True
 
     def value(self, quantity: str) -> float | None:
         for r in self.rows:
@@ -89,9 +96,12 @@ class StudyResult:
 
     def document(self) -> dict:
         """The ``study.json`` document."""
-        return {"study": self.name, "title": self.title, "rows": [dict(r) for r in self.rows],
-                "verdict": self.verdict, "definitions": list(self.definitions), "notes": list(self.notes),
-                "seconds": self.seconds}
+        doc = {"study": self.name, "title": self.title, "rows": [dict(r) for r in self.rows],
+               "verdict": self.verdict, "definitions": list(self.definitions), "notes": list(self.notes),
+               "seconds": self.seconds, "applicable": self.applicable}
+        if self.vehicle:
+            doc["vehicle"] = self.vehicle
+        return doc
 
 
 def row(quantity: str, value, unit: str, thesis=None) -> dict:

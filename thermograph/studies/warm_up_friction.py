@@ -52,6 +52,13 @@ def _piston(d, terms) -> np.ndarray:
     return sum(d.series(f"FMEP:{n}") for n in terms)
 
 
+def _difference(a: float, b: float) -> float:
+    """a - b, exactly 0 where it is rounding (a bulk-oil engine's groups follow one temperature, so their
+    ratios and half-fall times are equal and the difference is 1e-16 of noise)."""
+    d = a - b
+    return 0.0 if abs(d) <= 1e-9 * max(abs(a), abs(b)) else d
+
+
 def _half_fall_time(t, y) -> float:
     """First time [s] at which y - y[-1] has fallen to half of y[0] - y[-1]; NaN without a fall."""
     excess = y - y[-1]
@@ -96,10 +103,11 @@ def study(ctx) -> StudyResult:
             # the relations of Section 4.7, at the thesis's upper start temperature
             to_oil = (film_heat_to_oil(d, 0.0, WINDOW_S), film_heat_to_oil(d, d.time[-1] - WINDOW_S, d.time[-1]))
             rows += [_row("crankshaft minus piston assembly ratio (start / fully warm)",
-                          ratio[degC] - piston[0] / piston[-1], "x"),
-                     _row("piston assembly minus crankshaft reduction", drop[degC] - (crank[0] - crank[-1]), "kPa"),
+                          _difference(ratio[degC], piston[0] / piston[-1]), "x"),
+                     _row("piston assembly minus crankshaft reduction",
+                          _difference(drop[degC], crank[0] - crank[-1]), "kPa"),
                      _row("crankshaft minus piston assembly half-fall time",
-                          _half_fall_time(d.time, crank) - _half_fall_time(d.time, piston), "s")]
+                          _difference(_half_fall_time(d.time, crank), _half_fall_time(d.time, piston)), "s")]
             if films:
                 rows += [_row("bearing friction heat carried off by the oil, first minute", to_oil[0], "%"),
                          _row("bearing friction heat carried off by the oil, last minute", to_oil[1], "%")]
