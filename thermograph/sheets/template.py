@@ -90,7 +90,7 @@ def new_workbook(path, *, force: bool = False) -> Path:
     """
     from openpyxl.styles import Font
 
-    from thermograph.sheets.workbook import build_workbook, save_atomic
+    from thermograph.sheets.workbook_writer import build_workbook, save_atomic
 
     path = Path(path)
     if path.exists() and not force:
