@@ -156,7 +156,7 @@ def cmd_run(args) -> int:
     if not args.quiet:
         print(f"thermograph: {graph.name}: {model.n} states, {len(model.algebraic_nodes)} algebraic nodes "
               f"({'cached' if model.info.cached else 'compiled'} in {model.info.seconds:.2f} s); "
-              f"running {cycle.name} from {start} ...", file=sys.stderr)
+              f"running {cycle.name} from {start}{'' if start in ('cold', 'hot') else ' degC'} ...", file=sys.stderr)
     out = _out_folder(args.out, ("timeseries.csv", "summary.json", "report.html", "audit.xlsx"),
                       (args.workbook, cycle_spec))
     from thermograph.errors import SimulationError
@@ -262,6 +262,9 @@ def _warm_up_line(summary) -> str:
 def cmd_equations(args) -> int:
     from thermograph.compile import balance_text, compile_graph
     from thermograph.compile.inspect import term_names, term_text
+    for flag, value in (("--node", args.node), ("--term", args.term)):
+        if value is not None and not value.strip():  # an empty name would print every balance
+            raise ThermographError(f"{flag} needs a name; without {flag} every node's balance is printed")
     if args.node and args.term:
         raise ThermographError("--node prints a node's balance, --term one term; give one of them")
     model = compile_graph(load_graph(args.workbook))
@@ -430,8 +433,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--quiet", action="store_true", help="print nothing but errors")
     r.add_argument("--method", default=RUN_METHODS[0], choices=RUN_METHODS,
                    help=f"integrator (default {RUN_METHODS[0]}; scipy's {', '.join(RUN_METHODS[1:])} to cross-check)")
-    r.add_argument("--rtol", type=float, help="relative tolerance (default 1e-5, scipy's methods 1e-6)")
-    r.add_argument("--atol", type=float, help="absolute tolerance in K (default 1e-3, scipy's methods 1e-6)")
+    r.add_argument("--rtol", type=_positive(float), help="relative tolerance (default 1e-5, scipy's methods 1e-6)")
+    r.add_argument("--atol", type=_positive(float),
+                   help="absolute tolerance in K (default 1e-3, scipy's methods 1e-6)")
     r.set_defaults(func=cmd_run)
     n = sub.add_parser("new", help="write a documented template engine workbook")
     n.add_argument("path", help="workbook to create (.xlsx)")
@@ -531,11 +535,25 @@ def _scheduler(args) -> str | None:
     return "local"
 
 
+def _positive(kind):
+    """An argparse type: a number of ``kind`` above 0 (a tolerance, a count of workers), else argparse's exit 2."""
+    def parse(text: str):
+        try:
+            x = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {'a whole number' if kind is int else 'a number'}, "
+                                             f"got {text!r}") from None
+        if not x > 0:
+            raise argparse.ArgumentTypeError(f"must be above 0, got {text!r}")
+        return x
+    return parse
+
+
 def _dask_options(p) -> None:
     """Where the batches run: the options ``sweep`` and ``diagnose`` share."""
     p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
     p.add_argument("--serial", action="store_true", help="no Dask: run the batches one after the other here")
-    p.add_argument("--workers", type=int, default=2, help="workers of the local cluster (default 2)")
+    p.add_argument("--workers", type=_positive(int), default=2, help="workers of the local cluster (default 2)")
 
 
 def _with_cell(exc: ThermographError) -> str:

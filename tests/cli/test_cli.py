@@ -72,6 +72,8 @@ def test_equations_text_and_latex(capsys):
     (["run", "demo", "--cycle", "fixed:2000:30:1e7"], r"runs are limited to 500000 s"),
     (["diagnose", "demo", "--measurements", "m.csv", "--force"], r"--force overwrites the patched workbook of "
                                                                  r"--apply; without --apply there is none"),
+    (["equations", "demo", "--term", ""], r"--term needs a name; without --term every node's balance is printed"),
+    (["equations", "demo", "--node", " "], r"--node needs a name"),
 ])
 def test_user_errors_exit_2_with_one_message(argv, message, capsys, tmp_path):
     assert main(argv + (["--out", str(tmp_path)] if argv[0] == "run" else [])) == 2
@@ -263,3 +265,24 @@ def test_a_workbooks_vehicle_sets_the_nedc_based_cycles(tmp_path, capsys):
     assert car["energy"]["brake"] == pytest.approx(expected, rel=2e-3)
     assert car["energy"]["brake"] < 0.9 * xf["energy"]["brake"]
     assert "for a 1300 kg test car" in (tmp_path / "car" / "report.html").read_text()
+
+
+@pytest.mark.parametrize("argv", [["run", "demo", "--rtol", "-1"], ["run", "demo", "--atol", "0"],
+                                  ["sweep", "demo", "--vary", "h_ambient=5:10:2", "--workers", "0"]])
+def test_tolerances_and_worker_counts_must_be_above_zero(argv, capsys):
+    # refused by the argument parser (exit 2) before anything runs: a negative rtol had run and been reported
+    with pytest.raises(SystemExit) as stop:
+        main(argv)
+    assert stop.value.code == 2 and "must be above 0" in capsys.readouterr().err
+
+
+def test_a_run_whose_coolant_passes_its_saturation_temperature_is_cautioned(tmp_path, capsys):
+    # the CVH's T_sat_coolant is 119 degC; a 130 degC soak puts the coolant above it, where the model keeps a liquid
+    assert main(["run", "cvh", "--cycle", "fixed:2000:30:60", "--start", "130", "--out", str(tmp_path)]) == 0
+    err = capsys.readouterr().err
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert any("above its saturation temperature T_sat_coolant = 119 degC" in c for c in s["cautions"])
+    assert "running fixed:2000:30:60 from 130 degC" in err
+    assert main(["run", "cvh", "--cycle", "fixed:2000:30:60", "--start", "90", "--out", str(tmp_path / "b"),
+                 "--quiet"]) == 0
+    assert json.loads((tmp_path / "b" / "summary.json").read_text())["cautions"] == []

@@ -87,6 +87,9 @@ def test_everything_a_printed_balance_uses_is_defined_or_named(model):
                     assert re.search(rf"\n    {re.escape(n)}( = .*)? = ", out), (node, n)
                 else:
                     assert n.startswith("T_") or n == "t" or n in named, (node, n)
+        # and the parameters a definition's formula text names (a friction power's V_SWEPT)
+        for n in {w for d in defs for w in re.findall(r"[A-Za-z_]\w*", d.formula or "")} & set(g.parameters):
+            assert re.search(rf"\n    {re.escape(n)}( = .*)? = ", out), (node, n)
 
 
 def test_a_boundary_prints_its_temperature():

@@ -124,3 +124,15 @@ def test_oil_that_does_not_fit_the_pan_is_refused(tmp_path, capsys):
     assert not (tmp_path / "x.xlsx").exists()
     # 7 l fits (oil depth 0.122 m in a 0.131 m pan)
     assert main(["generate", str(tmp_path / "y.xlsx"), "--set", "NUM_CYL=3", "--set", "OIL_VOL=0.007"]) == 0
+
+
+def test_a_new_bore_lists_the_viper_sizes_it_keeps():
+    # valves, spacing, crank and rod follow the bore and stroke in a real engine; generate keeps the VIPER's
+    # unless set, and says which (a 71.9 mm bore with the VIPER's 35 mm intake valves had not been mentioned)
+    from thermograph.engine.generate import generate
+    _, notes = generate("viper", {"BORE": 0.0719, "STROKE": 0.082, "NUM_CYL": 3, "IN_VALVE_DIA": 0.028})
+    kept = next(n for n in notes if n.startswith("kept the VIPER's "))
+    assert "EX_VALVE_DIA 30 mm" in kept and "BORE_SPACE 96 mm" in kept and "CON_ROD 155 mm" in kept
+    assert "IN_VALVE_DIA" not in kept  # set, so not kept
+    _, same_bore = generate("viper", {"NUM_CYL": 3})
+    assert not any(n.startswith("kept the VIPER's ") for n in same_bore)

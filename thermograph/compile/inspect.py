@@ -255,7 +255,9 @@ def _defined_lines(system, exprs, fmt) -> list[str]:
         lines.append(("% " if fmt == "latex" else "  ") + "the signals above read: " + ", ".join(further)
                      + " (--term NAME prints one)")
     values = _parameter_values(system)
-    used = _used_parameters(system, [*exprs, *(d.expr for d in defs)])
+    # a friction power's formula text names the swept volume (P = FMEP * 1000 * V_SWEPT * N / 120): define it too
+    swept = [sp.Symbol(g.displacement)] if g.displacement and any(d.formula for d in defs) else []
+    used = _used_parameters(system, [*exprs, *(d.expr for d in defs), *swept])
     if used:
         lines.append("% parameters:" if fmt == "latex" else "  parameters:")
         for name in used:
@@ -276,7 +278,8 @@ def balance_text(system: SymbolicSystem, node: str, fmt: str = "text") -> str:
     terms = display_terms(system, node) if kind != "boundary" else {}
     lines = []
     if fmt == "latex":
-        lines.append(f"% energy balance of {kind} node {node} [W]")
+        lines.append(f"% boundary node {node} [K]" if kind == "boundary" else
+                     f"% energy balance of {kind} node {node} [W]")
         lines.append(latex(eq) if kind == "boundary" else
                      latex(sp.Eq(eq.lhs, sp.Add(*terms.values(), evaluate=False), evaluate=False)))
         for name, expr in terms.items():

@@ -54,6 +54,12 @@ def swept_volume(dims: EngineDimensions) -> float:
     return math.pi / 4 * dims.bore ** 2 * dims.stroke * dims.num_cyl
 
 
+#: Dimensions that follow the bore and stroke in a real engine but that generate keeps at the VIPER's values
+#: unless set (valves, ports, spacing, crank and rod): listed when BORE or STROKE changes.
+BORE_STROKE_SIZED = ("BORE_SPACE", "HEAD_WIDTH", "IN_VALVE_DIA", "EX_VALVE_DIA", "MAX_VALVE_LIFT", "PISTON_DEPTH",
+                     "CON_ROD", "BRG_DIA", "BRG_LEN", "CRANKPIN_DIA", "CRANKPIN_LEN", "COOL_LEN")
+
+
 def dimensions_with(changes: dict[str, float], base: EngineDimensions = VIPER_DIMENSIONS):
     """``base`` with Table 3.1-3.2 variables changed by their PROMETS names (``{"BORE": 0.0719}``), in SI units.
 
@@ -80,6 +86,13 @@ def dimensions_with(changes: dict[str, float], base: EngineDimensions = VIPER_DI
     except GraphError as exc:
         raise ThermographError("; ".join(exc.problems), location="--set") from None
     ratio = swept_volume(dims) / swept_volume(base)
+    if {"BORE", "STROKE"} & set(changes):
+        kept = [p for p in BORE_STROKE_SIZED if p not in changes and getattr(base, by_promets[p]) > 0]
+        if kept:
+            notes.append("kept the VIPER's " + ", ".join(f"{p} {getattr(base, by_promets[p]) * 1e3:g} mm"
+                                                         for p in kept)
+                         + f" (sized for its {base.bore * 1e3:g} x {base.stroke * 1e3:g} mm bore and stroke; "
+                           "--set NAME=M for this engine's)")
     if "OIL_VOL" not in changes and ratio != 1.0:
         # the sump oil goes with the swept volume: 4.5 l for the VIPER's 2.0 l (2.25 l per litre swept)
         dims = dims.replace(oil_vol=base.oil_vol * ratio)

@@ -33,6 +33,11 @@ def _suggest(name, candidates) -> str:
     return f" (did you mean {', '.join(close)}?)" if close else ""
 
 
+def temperatures_read(g, expr) -> set[str]:
+    """The node temperatures ``T_<node>`` an expression reads, directly or through signals."""
+    return _temperatures_read(g, expr)
+
+
 def _temperatures_read(g, expr) -> set[str]:
     """The node temperatures ``T_<node>`` an expression reads, directly or through signals."""
     seen, out, todo = set(), set(), [expr]

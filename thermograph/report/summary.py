@@ -33,6 +33,7 @@ from __future__ import annotations
 
 
 import numpy as np
+import sympy as sp
 
 from thermograph.graph.elements import FRICTION_GROUPS
 from thermograph.physics.exhaust import brake_power
@@ -150,10 +151,16 @@ def _brake_work(t, obs, inputs) -> dict | None:
 FRICTION_CHECKED_FROM_DEGC = 20.0
 
 
+def _viscosity_nodes(g, fr) -> list[str]:
+    """The nodes whose temperatures a friction term's FMEP reads (its viscosity temperature; the row's
+    ``viscosity_node`` names one of them), sorted; empty for a term without a viscosity node."""
+    from thermograph.graph.validation import temperatures_read
+    return sorted(n[2:] for n in temperatures_read(g, sp.sympify(fr.fmep))) if fr.viscosity_node else []
+
+
 def _cold_friction_note(g, obs) -> str | None:
     """A note when the oil at a rubbing surface starts colder than the friction model was checked at."""
-    nodes = sorted({fr.viscosity_node for fr in g.frictions.values() if fr.viscosity_node
-                    and f"T:{fr.viscosity_node}" in obs})
+    nodes = sorted({n for fr in g.frictions.values() for n in _viscosity_nodes(g, fr) if f"T:{n}" in obs})
     if not nodes or "FMEP:total" not in obs:
         return None
     coldest = min(nodes, key=lambda n: float(obs[f"T:{n}"][0]))
@@ -166,6 +173,23 @@ def _cold_friction_note(g, obs) -> str | None:
             f"Sections 4.6-4.7 and 7.1): the peak total FMEP of {float(F.max()):.0f} kPa "
             f"({float(F.max()) / float(F[-1]):.1f} x its last value) extrapolates the Vogel viscosity and the "
             "terms' viscosity indices.")
+
+
+def _boiling_coolant_note(model, obs) -> str | None:
+    """A note when the coolant is ever above its saturation temperature (``T_sat_coolant``): the model treats it
+    as a liquid (nucleate boiling at the walls, not bulk boiling), so a start or a run up there is out of range."""
+    g = model.graph
+    if "T_sat_coolant" not in model.parameter_names:  # a formula of the system pressure in the shipped engines
+        return None
+    T_sat = float(model.parameter("T_sat_coolant"))
+    fluids = [n.name for n in g.nodes.values() if n.group == "coolant" and n.kind == "fluid" and f"T:{n.name}" in obs]
+    hot = {n: float(np.max(obs[f"T:{n}"])) for n in fluids if float(np.max(obs[f"T:{n}"])) > T_sat}
+    if not hot:
+        return None
+    node = max(hot, key=hot.get)
+    return (f"The coolant ({node}) reached {hot[node] - KELVIN:.0f} degC, above its saturation temperature "
+            f"T_sat_coolant = {T_sat - KELVIN:.0f} degC: the model keeps it a liquid (nucleate boiling at the "
+            "walls, Eq. 3.12, not bulk boiling), so the run is outside what it describes.")
 
 
 def _fuel_cut_time(t, obs, inputs) -> float | None:
@@ -202,6 +226,8 @@ def _friction_distribution(g, obs, work) -> dict:
     work over the run [kJ], each with its share of the total [%] (thesis Figures 4.8-4.9)."""
     terms = {fr.name: {"group": fr.group, "final_FMEP_kPa": float(obs[f"FMEP:{fr.name}"][-1]),
                        "work_kJ": work[fr.name] / 1e3, "viscosity_node": fr.viscosity_node,
+                       # what the FMEP reads: a multi-cylinder term or the valvetrain reads the mean of several
+                       "viscosity_nodes": _viscosity_nodes(g, fr),
                        "regime": fr.regime, "description": fr.description} for fr in g.frictions.values()}
     tot_f = sum(v["final_FMEP_kPa"] for v in terms.values())
     tot_w = sum(v["work_kJ"] for v in terms.values())
@@ -327,10 +353,9 @@ def engine_summary(result, cycle=None, start=None) -> dict:
     if e["vehicle_brakes"]:
         notes.append(f"The cycle asks for {e['vehicle_brakes']:.4g} kJ more braking than the motored engine "
                      "absorbs (its friction and pumping): the vehicle's brakes take it.")
-    cold = _cold_friction_note(g, obs)
-    out["cautions"] = [cold] if cold else []  # where the run leaves what the model was checked against
-    if cold:
-        notes.append(cold)
+    # where the run leaves what the model was checked against
+    out["cautions"] = [c for c in (_cold_friction_note(g, obs), _boiling_coolant_note(model, obs)) if c]
+    notes.extend(out["cautions"])
     inexact = [name for name, grp in out["groups"].items() if not grp["exact"]]
     if inexact:
         notes.append("Groups with mass flows to other groups or a share of a heat source that depends on "

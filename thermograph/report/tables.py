@@ -143,7 +143,8 @@ def friction_rows(s) -> list[dict]:
     out = []
     for name, v in s.get("friction", {}).get("terms", {}).items():
         p = ("friction", "terms", name)
-        out.append({"term": name, "group": v["group"], "viscosity_node": v.get("viscosity_node"),
+        nodes = v.get("viscosity_nodes") or ([v["viscosity_node"]] if v.get("viscosity_node") else [])
+        out.append({"term": name, "group": v["group"], "viscosity_node": ", ".join(nodes) or None,
                     "regime": v.get("regime", ""), "description": v.get("description", ""),
                     "fmep": num(s, "kPa", *p, "final_FMEP_kPa"), "fmep_share": num(s, "%", *p, "final_share_percent"),
                     "work": num(s, "kJ", *p, "work_kJ"), "work_share": num(s, "%", *p, "work_share_percent")})
