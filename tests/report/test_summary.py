@@ -208,3 +208,17 @@ def test_a_cold_start_below_the_checked_range_is_a_caution_run_prints(tmp_path, 
     assert main(["run", "demo", "--cycle", "fixed:1500:40:60", "--start", "25", "--out", str(tmp_path / "w"),
                  "--quiet"]) == 0
     assert capsys.readouterr().err == ""
+
+
+def test_a_friction_terms_viscosity_nodes_are_what_its_fmep_reads():
+    # the Friction row's viscosity_node names one node; the FMEP of the VIPER's cam bearings reads the mean of
+    # the intake and exhaust head metal (Section 4.2: valvetrain at the mean of the two), and the summary says so
+    from thermograph.report.summary import _viscosity_nodes
+    from thermograph.sheets.workbook import read_workbook
+    from pathlib import Path
+    g = read_workbook(Path(__file__).parents[2] / "engines" / "viper.xlsx")
+    fr = g.frictions
+    assert fr["cam_bearings"].viscosity_node == "head_intake"
+    assert _viscosity_nodes(g, fr["cam_bearings"]) == ["head_exhaust", "head_intake"]
+    assert _viscosity_nodes(g, fr["piston_skirt"]) == ["liner_mid"]
+    assert _viscosity_nodes(g, fr["crank_seals"]) == []  # boundary lubrication: no viscosity
