@@ -149,3 +149,19 @@ def test_a_term_expanded_is_the_physics_functions_value():
     value = float(expanded.subs({**{sp.Symbol(k, real=True): v for k, v in p.items()}, **at}))
     vf = friction.vogel_viscosity_factor(380.0, 0.5, p["T_ref_friction"], p["oil_B"], p["oil_C"])
     assert value == pytest.approx(friction.piston_skirt_fmep(2000.0, p["BORE"], p["STROKE"]) * vf, rel=1e-12)
+
+
+@pytest.mark.parametrize("name, expand", [("piston_skirt", False), ("piston_skirt", True), ("m_fuel", False),
+                                          ("oil_cooler", False)])
+def test_a_term_in_latex_is_an_equation_with_its_names_escaped(name, expand):
+    # outside the % comments every line is LaTeX: a name's underscores escaped (m\_fuel; a bare m_fuel sets
+    # "f" as a subscript), only T_{node} subscripted, and a friction term printed as its equations, not comments
+    model = compile_graph(load_engine(str(ENGINES / "viper.xlsx")))
+    out = term_text(model.system, name, "latex", expand=expand)
+    body = [ln for ln in out.splitlines() if not ln.startswith("%")]
+    assert body and all(" = " in ln for ln in body)
+    for ln in body:
+        assert not re.search(r"(?<!\\)_(?!\{)", ln), ln
+    if name == "piston_skirt":
+        assert body[0] == (r"\mathrm{P:piston\_skirt} = \mathrm{FMEP:piston\_skirt} \cdot 1000 \cdot "
+                           r"\mathrm{V\_SWEPT} \cdot N / 120")

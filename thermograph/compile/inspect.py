@@ -318,6 +318,11 @@ def term_names(system: SymbolicSystem) -> dict[str, str]:
     return out
 
 
+def _name(name: str, fmt: str) -> str:
+    """A term's name as the left side of its equation: as written in text, in the model's LaTeX names in LaTeX."""
+    return latex(sp.Symbol(name, real=True)) if fmt == "latex" else name
+
+
 def term_text(system: SymbolicSystem, name: str, fmt: str = "text", expand: bool = False) -> str:
     """One friction term, link, source, flow or signal by name: its expression, where its heat goes, and the
     definitions and parameter values it uses (``thermograph equations --term NAME``).
@@ -343,6 +348,10 @@ def term_text(system: SymbolicSystem, name: str, fmt: str = "text", expand: bool
                  f"{', '.join(fr.heat_to) or 'no node (work done outside)'}:"]
         exprs = [sp.Symbol(key, real=True)]
         main = (f"FMEP:{bare}", sp.sympify(fr.fmep).xreplace(system.boundary_T))
+        if fmt == "latex":  # the term itself as an equation; the definitions below are comments
+            lines.append(f"{_name(key, fmt)} = {_name(main[0], fmt)} \\cdot 1000 \\cdot {_name(g.displacement, fmt)} "
+                         r"\cdot N / 120")
+            lines.append(f"{_name(main[0], fmt)} = {latex(main[1])}")
     else:
         prefix = {"link": "Q:", "source": "Q:", "flow": "H:", "signal": ""}[what]
         item = g.links.get(bare) if what == "link" else g.flows.get(bare) if what == "flow" else None
@@ -359,12 +368,12 @@ def term_text(system: SymbolicSystem, name: str, fmt: str = "text", expand: bool
             ends = f" into {', '.join(g.sources[bare].to)}"
         unit = g.signal_rows()[bare][1] if what == "signal" else {"flow": "W, enthalpy carried"}.get(what, "W")
         lines = [f"{c}{what} {bare}{ends} [{unit}]:" if unit else f"{c}{what} {bare}{ends}:"]
-        lines.append(("" if fmt == "latex" else "  ") + f"{prefix}{bare} = {pr(expr)}")
+        lines.append(("" if fmt == "latex" else "  ") + f"{_name(prefix + bare, fmt)} = {pr(expr)}")
         exprs = [expr]
         main = (f"{prefix}{bare}", expr)
     if expand:
         from thermograph.physics import registry
         lines.append(f"{c}  {main[0]}, its correlations expanded as compiled:")
-        lines.append(("" if fmt == "latex" else "    ") + f"{main[0]} = {pr(registry.expand(main[1]))}")
+        lines.append(("" if fmt == "latex" else "    ") + f"{_name(main[0], fmt)} = {pr(registry.expand(main[1]))}")
     lines += _defined_lines(system, exprs, fmt)
     return "\n".join(lines)
