@@ -273,12 +273,13 @@ def cmd_equations(args) -> int:
     if args.term:
         text = term_text(model.system, args.term, args.format, expand=args.expand)
     else:
-        if args.node and args.node not in model.graph.nodes and args.node in term_names(model.system):
-            raise ThermographError(f"{args.node!r} is a {term_names(model.system)[args.node]}, not a node: "
+        terms = term_names(model.system)
+        if args.node and args.node not in model.graph.nodes and args.node in terms:
+            raise ThermographError(f"{args.node!r} is a {terms[args.node]}, not a node: "
                                    f"--term {args.node} prints it", location=f"node {args.node}")
         nodes = [args.node] if args.node else list(model.states + model.algebraic_nodes)
         text = "\n\n".join(balance_text(model.system, n, args.format) for n in nodes)
-        also = term_names(model.system).get(args.node) if args.node else None
+        also = terms.get(args.node) if args.node else None
         if also:  # the piston skirt is a node and a friction term
             text += f"\n{'%' if args.format == 'latex' else ''}  ({args.node} is also a {also}: --term {args.node})"
     try:

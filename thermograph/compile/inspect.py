@@ -30,19 +30,13 @@ from sympy.printing.str import StrPrinter
 from thermograph.compile.equations import SymbolicSystem, friction_power
 from thermograph.errors import GraphError
 from thermograph.graph import TIME, temperature_symbol
+from thermograph.sheets.functions import decimal_digits
 
 
 def decimal(r) -> str | None:
     """A non-integer rational as the decimal it was typed as (147/500 -> '0.294'), or None if it is none
     (1/3) or needs more digits than a float keeps."""
-    if not isinstance(r, sp.Rational) or r.is_Integer:
-        return None
-    q = int(r.q)
-    while q % 2 == 0:
-        q //= 2
-    while q % 5 == 0:
-        q //= 5
-    if q != 1:
+    if not isinstance(r, sp.Rational) or r.is_Integer or decimal_digits(r) is None:
         return None
     text = repr(float(r))
     return text if Fraction(text) == Fraction(int(r.p), int(r.q)) else None
@@ -190,7 +184,7 @@ def definitions(system: SymbolicSystem, exprs) -> list[Definition]:
         if n.startswith("P:") and n[2:] in g.frictions:
             fr = g.frictions[n[2:]]
             heat = ", ".join(f"{k} {text(sp.sympify(v))}" for k, v in fr.heat_to.items()) or "none (work done outside)"
-            out.append(Definition(n, "friction", None, "W", f"FMEP:{fr.name} * 1000 * {g.displacement} * N / 120",
+            out.append(Definition(n, "friction", None, "W", _power_formula(g, fr.name, "text"),
                                   f"four-stroke, FMEP in kPa, N in rev/min; its heat: {heat}"))
             fmep = sp.sympify(fr.fmep).xreplace(system.boundary_T)  # as in the balances: correlations unexpanded
             out.append(Definition(f"FMEP:{fr.name}", "friction", fmep, "kPa",
@@ -323,6 +317,13 @@ def _name(name: str, fmt: str) -> str:
     return latex(sp.Symbol(name, real=True)) if fmt == "latex" else name
 
 
+def _power_formula(g, friction: str, fmt: str) -> str:
+    """A friction term's power from its FMEP, written out (four-stroke, FMEP in kPa, N in rev/min)."""
+    if fmt == "latex":
+        return (rf"{_name('FMEP:' + friction, fmt)} \cdot 1000 \cdot {_name(g.displacement, fmt)} \cdot N / 120")
+    return f"FMEP:{friction} * 1000 * {g.displacement} * N / 120"
+
+
 def term_text(system: SymbolicSystem, name: str, fmt: str = "text", expand: bool = False) -> str:
     """One friction term, link, source, flow or signal by name: its expression, where its heat goes, and the
     definitions and parameter values it uses (``thermograph equations --term NAME``).
@@ -349,8 +350,7 @@ def term_text(system: SymbolicSystem, name: str, fmt: str = "text", expand: bool
         exprs = [sp.Symbol(key, real=True)]
         main = (f"FMEP:{bare}", sp.sympify(fr.fmep).xreplace(system.boundary_T))
         if fmt == "latex":  # the term itself as an equation; the definitions below are comments
-            lines.append(f"{_name(key, fmt)} = {_name(main[0], fmt)} \\cdot 1000 \\cdot {_name(g.displacement, fmt)} "
-                         r"\cdot N / 120")
+            lines.append(f"{_name(key, fmt)} = {_power_formula(g, bare, fmt)}")
             lines.append(f"{_name(main[0], fmt)} = {latex(main[1])}")
     else:
         prefix = {"link": "Q:", "source": "Q:", "flow": "H:", "signal": ""}[what]

@@ -510,3 +510,8 @@ def vehicle_of(graph) -> Vehicle | None:
     """The vehicle of an engine graph read from a workbook (:func:`vehicle_from_operating`), or None."""
     op = graph.metadata.get("operating") if graph is not None else None
     return vehicle_from_operating(op) if isinstance(op, dict) else None
+
+
+def vehicle_name(graph) -> str:
+    """The car an engine graph's NEDC-based cycles are computed for: its workbook's, else the XF."""
+    return (vehicle_of(graph) or VIPER_XF).name

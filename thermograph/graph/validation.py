@@ -35,11 +35,6 @@ def _suggest(name, candidates) -> str:
 
 def temperatures_read(g, expr) -> set[str]:
     """The node temperatures ``T_<node>`` an expression reads, directly or through signals."""
-    return _temperatures_read(g, expr)
-
-
-def _temperatures_read(g, expr) -> set[str]:
-    """The node temperatures ``T_<node>`` an expression reads, directly or through signals."""
     seen, out, todo = set(), set(), [expr]
     while todo:
         for sym in todo.pop().free_symbols:
@@ -153,7 +148,7 @@ class _Checker:
                 self.bad(f"friction term {fr.name}: viscosity node {fr.viscosity_node!r} is not a node"
                          f"{_suggest(fr.viscosity_node, g.nodes)}")
             elif fr.viscosity_node is not None:
-                read = _temperatures_read(g, fr.fmep)
+                read = temperatures_read(g, fr.fmep)
                 # the studies' +10 K and bulk-oil variants go by it; a constant FMEP has no viscosity to move
                 if read and f"T_{fr.viscosity_node}" not in read:
                     self.bad(f"friction {fr.name}: its viscosity_node is {fr.viscosity_node}, but its FMEP "

@@ -33,7 +33,6 @@ from __future__ import annotations
 
 
 import numpy as np
-import sympy as sp
 
 from thermograph.graph.elements import FRICTION_GROUPS
 from thermograph.physics.exhaust import brake_power
@@ -154,8 +153,8 @@ FRICTION_CHECKED_FROM_DEGC = 20.0
 def _viscosity_nodes(g, fr) -> list[str]:
     """The nodes whose temperatures a friction term's FMEP reads (its viscosity temperature; the row's
     ``viscosity_node`` names one of them), sorted; empty for a term without a viscosity node."""
-    from thermograph.graph.validation import temperatures_read
-    return sorted(n[2:] for n in temperatures_read(g, sp.sympify(fr.fmep))) if fr.viscosity_node else []
+    from thermograph.studies.transforms import temperature_nodes
+    return temperature_nodes(g, [fr.name]) if fr.viscosity_node else []
 
 
 def _cold_friction_note(g, obs) -> str | None:
@@ -267,11 +266,11 @@ def engine_summary(result, cycle=None, start=None) -> dict:
         if out["cycle"] in ("nedc", "anedc", "anedc-stop-start"):  # the car these cycles were computed for
             from thermograph.engine.vehicle import VIPER_XF, vehicle_of
             from thermograph.sheets.schema import VEHICLE_KEYS
-            out["vehicle"] = (vehicle_of(g) or VIPER_XF).name
-            op = g.metadata.get("operating") if isinstance(g.metadata.get("operating"), dict) else {}
-            rows = {k: op[k] for k in (*VEHICLE_KEYS, "max_torque_Nm") if k in op}
-            if vehicle_of(g) is not None:  # what the workbook changed; the rest is the XF's
-                out["vehicle_rows"] = rows
+            car = vehicle_of(g)
+            out["vehicle"] = (car or VIPER_XF).name
+            if car is not None:  # what the workbook changed; the rest is the XF's
+                op = g.metadata["operating"]
+                out["vehicle_rows"] = {k: op[k] for k in (*VEHICLE_KEYS, "max_torque_Nm") if k in op}
     if start is not None:
         out["start"] = str(start)
     inputs = dict(zip(model.inputs, result.U))

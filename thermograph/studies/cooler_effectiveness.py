@@ -69,7 +69,7 @@ def study(ctx, values=EFFECTIVENESS) -> StudyResult:
                     f"the coolant, bearing friction {'falls' if db < 0 else 'rises'} by {abs(db):.2f} % as the oil "
                     f"warms (thesis: piston up, bearings down).")
     else:
-        d_oil = table[1][-1][5] - table[1][0][5]
+        d_oil = float(runs[-1].series(sump)[-1] - runs[0].series(sump)[-1])
         verdict += (f"Every friction term of this engine takes the bulk oil's viscosity, so piston and bearing "
                     f"friction move together ({dp:+.2f} % and {db:+.2f} %, the sump oil {d_oil:+.1f} K at the "
                     f"end); the thesis's piston up, bearings down is the local-temperature model's.")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from thermograph.engine.vehicle import vehicle_name
 from thermograph.errors import ThermographError
 from thermograph.studies import (ancillary_pumps, bulk_vs_local, cooler_effectiveness, friction_fuel, hot_vs_cold,
                                  local_temperature, oil_heat_sources, oil_heating, stop_start, warm_up_friction)
@@ -14,12 +15,6 @@ from thermograph.studies.runner import NotApplicable, StudyContext, StudyResult
 STUDIES = {m.NAME: m.study for m in (hot_vs_cold, friction_fuel, oil_heating, cooler_effectiveness,
                                      local_temperature, ancillary_pumps, stop_start, oil_heat_sources,
                                      bulk_vs_local, warm_up_friction)}
-
-
-def _vehicle_name(graph) -> str:
-    """The car the NEDC-based cycles of the studies are computed for (the workbook's, else the VIPER's XF)."""
-    from thermograph.engine.vehicle import VIPER_XF, vehicle_of
-    return (vehicle_of(graph) or VIPER_XF).name
 
 
 def study_names() -> list[str]:
@@ -49,7 +44,7 @@ def run_study(name: str, graph, out=None, ctx: StudyContext | None = None, t_end
                 results.append(run_study(n, graph, folder, ctx, writer=writer))
             except NotApplicable as exc:  # a page that says why, not a failure
                 result = StudyResult(n, n, [], f"Not applicable to {graph.name}: {exc.message}", applicable=False,
-                                     vehicle=_vehicle_name(graph))
+                                     vehicle=vehicle_name(graph))
                 if folder is not None:
                     writer(result, folder, graph.name)
                 results.append(result)
@@ -62,7 +57,7 @@ def run_study(name: str, graph, out=None, ctx: StudyContext | None = None, t_end
     if name not in STUDIES:
         raise ThermographError(f"unknown study {name!r}: expected one of {', '.join(STUDIES)} or all")
     result = STUDIES[name](ctx)
-    result.vehicle = _vehicle_name(graph)
+    result.vehicle = vehicle_name(graph)
     if out is not None:
         if writer is None:
             raise ThermographError("run_study(out=...) needs a writer, e.g. thermograph.report.study_page.write_study")

@@ -17,6 +17,7 @@ from sympy.core.function import AppliedUndef
 
 from thermograph.errors import GraphError
 from thermograph.graph.elements import Friction, Link, temperature_symbol
+from thermograph.graph.validation import temperatures_read
 from thermograph.studies.runner import PUMP_GROUP
 
 R = dict(real=True)
@@ -105,10 +106,19 @@ def film_nodes(g) -> list[str]:
     return [n.name for n in g.nodes.values() if n.kind == "film"]
 
 
+def _at_film(g) -> list[str]:
+    films = set(film_nodes(g))
+    return [fr.name for fr in g.frictions.values() if fr.viscosity_node in films]
+
+
+def _at_liner(g) -> list[str]:
+    return [fr.name for fr in g.frictions.values() if fr.group == "reciprocating" and fr.viscosity_node
+            and fr.viscosity_node in g.nodes and g.nodes[fr.viscosity_node].kind == "solid"]
+
+
 def bearing_terms(g) -> list[str]:
     """Friction terms whose viscosity is set by a bearing oil film (main bearings, big ends)."""
-    films = set(film_nodes(g))
-    out = [fr.name for fr in g.frictions.values() if fr.viscosity_node in films]
+    out = _at_film(g)
     if not out:
         raise GraphError("no bearing friction terms: expected friction rows whose viscosity node is a film node",
                          location=f"engine {g.name}")
@@ -123,8 +133,7 @@ def main_bearing_terms(g) -> list[str]:
 
 def piston_terms(g) -> list[str]:
     """Reciprocating friction terms whose viscosity is set by a structure (liner) node: the piston assembly."""
-    out = [fr.name for fr in g.frictions.values() if fr.group == "reciprocating" and fr.viscosity_node
-           and fr.viscosity_node in g.nodes and g.nodes[fr.viscosity_node].kind == "solid"]
+    out = _at_liner(g)
     if not out:
         raise GraphError("no piston friction terms: expected reciprocating friction rows whose viscosity node is "
                          "a solid (the mid-stroke liner)", location=f"engine {g.name}")
@@ -144,10 +153,7 @@ def _calls(expr) -> set[str]:
 def local_friction(g) -> bool:
     """Whether the engine has the local-temperature friction model (Chapter 4): piston terms at a liner (solid)
     node and bearing terms at a film node."""
-    films = set(film_nodes(g))
-    return (any(fr.group == "reciprocating" and fr.viscosity_node in g.nodes
-                and g.nodes[fr.viscosity_node].kind == "solid" for fr in g.frictions.values())
-            and any(fr.viscosity_node in films for fr in g.frictions.values()))
+    return bool(_at_liner(g)) and bool(_at_film(g))
 
 
 def piston_assembly_terms(g) -> list[str]:
@@ -191,7 +197,7 @@ def _node_temperatures(g, expr) -> set[sp.Symbol]:
 def temperature_nodes(g, terms) -> list[str]:
     """The nodes whose temperatures the FMEP of ``terms`` reads (their viscosity temperatures: one liner, or in
     multi mode every cylinder's, averaged), sorted."""
-    return sorted({s.name[2:] for n in terms for s in _node_temperatures(g, g.frictions[n].fmep)})
+    return sorted({t[2:] for n in terms for t in temperatures_read(g, sp.sympify(g.frictions[n].fmep))})
 
 
 def _new_parameter(g, name, value, unit, description):
