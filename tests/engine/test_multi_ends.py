@@ -76,3 +76,30 @@ def test_one_film_per_bearing_adds_up_to_the_lumped_film(multi):
     # the oil: every film fed a fifth of the main-bearing and big-end flows from the main gallery
     feed = sp.Add(*[multi.flows[f"main_bearing_feed_b{j}"].mdot for j in range(1, 6)])
     assert sp.simplify((feed - single.flows["main_bearing_feed"].mdot).subs(same)) == 0
+
+
+def test_each_cylinder_rubs_at_its_own_liner(multi, warm):
+    # Local model (Section 4.2.1): piston friction at the mid-stroke liner. In multi mode each cylinder's skirt
+    # and rings are a row of 1/NUM_CYL of the engine's FMEP (Eq. 4.7, per unit swept volume) at its own liner.
+    import sympy as sp
+    from thermograph.engine.viper import viper_engine
+    single = viper_engine()
+    cyl = ("c1", "c2", "c3", "c4")
+    T = sp.Symbol("T_liner_mid", real=True)
+    same = {sp.Symbol(f"T_liner_mid_{c}", real=True): T for c in cyl} | {sp.Symbol("NUM_CYL", real=True): 4}
+    for term in ("piston_skirt", "piston_rings"):
+        rows = [multi.frictions[f"{term}_{c}"] for c in cyl]
+        # at one liner temperature the four rows are the representative cylinder's row
+        total = sp.Add(*[r.fmep for r in rows]).subs(same)
+        assert sp.simplify(total - single.frictions[term].fmep.subs(same)) == 0, term
+        for c, r in zip(cyl, rows):
+            assert r.viscosity_node == f"liner_mid_{c}"
+            assert set(r.heat_to) == {f"liner_top_{c}", f"liner_mid_{c}", f"liner_bottom_{c}"}
+    assert "piston_skirt" not in multi.frictions
+    # warm, the outboard cylinders (an open end face each) run cooler liners, hence more viscous oil and more
+    # skirt friction (viscosity ratio to the power 0.5, Eq. 4.7); the inboard pair is identical by symmetry
+    Tf = warm.final_temperatures()
+    fmep = {c: float(warm.observables[f"FMEP:piston_skirt_{c}"][-1]) for c in cyl}
+    assert Tf["liner_mid_c1"] < Tf["liner_mid_c2"] and Tf["liner_mid_c4"] < Tf["liner_mid_c3"]
+    assert fmep["c1"] > fmep["c2"] and fmep["c4"] > fmep["c3"]
+    assert fmep["c2"] == pytest.approx(fmep["c3"], rel=1e-6)

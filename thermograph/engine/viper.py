@@ -63,10 +63,10 @@ def _each(L, role: str) -> list[str]:
     return found
 
 
-def _mean_T(L, role: str) -> sp.Expr:
-    """Mean temperature of the ``role`` elements (the element itself in single mode). [K]"""
-    nodes = _each(L, role)
-    return T(nodes[0]) if len(nodes) == 1 else sp.Add(*[T(n) for n in nodes]) / len(nodes)
+def _cylinders(L) -> list[str]:
+    """The cylinders' element suffixes: ``[""]`` for the representative cylinder (single mode), else ``["_c1",
+    ...]``, one per cylinder (multi mode, Section 3.3)."""
+    return [n[len("liner_mid"):] for n in _each(L, "liner_mid")]
 
 
 def _spread(L, shares: dict) -> dict:
@@ -200,6 +200,12 @@ def add_local_friction(g: EngineGraph, L, valvetrain_oil_node: str, big_end_node
     viscosity and heating its own film; the turbulent dissipation (no viscosity) is shared evenly among the
     films; the big ends, fed through the crank drillings from every main bearing, take their viscosity at
     the films' mean temperature.
+
+    With one set of elements per cylinder (multi mode) the piston skirt and ring terms, and the valvetrain's
+    two hydrodynamic terms, are a row per cylinder (``piston_skirt_c1`` ..): each 1/NUM_CYL of the engine's
+    FMEP at that cylinder's own mid-stroke liner (or intake and exhaust head metal), the piston rows heating
+    that cylinder's liner alone. An outboard cylinder, cooler, then rubs more, as the outboard bearings do; a
+    viscosity taken at the cylinders' mean temperature would miss that (the ratio is convex in T).
     """
     P = g.parameter
     N = S("N")
@@ -210,21 +216,34 @@ def add_local_friction(g: EngineGraph, L, valvetrain_oil_node: str, big_end_node
     add_cam_bearings(g)
     P("frac_valvetrain_to_oil", 0.2, "", "share of valvetrain friction heat that goes to the oil", "thesis Section 4.2.3")
     nb, nv = S("NUM_BEARINGS"), S("NUM_VALVES")
-    # multi mode: viscosity at the mean of the cylinders' elements, heat spread evenly over them; the
-    # viscosity_node named is then the first cylinder's
-    T_head = (_mean_T(L, "head_intake") + _mean_T(L, "head_exhaust")) / 2
-    liner = _spread(L, {"liner_top": sp.Rational(1, 5), "liner_mid": sp.Rational(3, 5),
-                        "liner_bottom": sp.Rational(1, 5)})
     vt_oil = S("frac_valvetrain_to_oil")
     vt_heat = {valvetrain_oil_node: vt_oil, **_spread(L, {"cam_carrier": 1 - vt_oil})}
     films = films or ["bearing_film"]
-    film, Tl, Ts = films[0], _mean_T(L, "liner_mid"), T("sump")
+    film, Ts = films[0], T("sump")
     T_film = T(film) if len(films) == 1 else sp.Add(*[T(f) for f in films]) / len(films)
     to_films = {f: (1 if len(films) == 1 else sp.Rational(1, len(films))) for f in films}
-    liner_mid, head_intake = _each(L, "liner_mid")[0], _each(L, "head_intake")[0]
+    cylinders = _cylinders(L)
     C = add_friction_constants(g, REVISED, "thesis Table 4.1, revised (C_ps and C_pr swapped back to their terms: "
                                            "physics/friction.py)")
     pump = add_pump_constants(g)
+
+    def per_cylinder(name, group, fmep, at, heat, regime):
+        """One row, or one per cylinder with 1/NUM_CYL of the FMEP each, at the cylinder's own temperature."""
+        share = 1 if len(cylinders) == 1 else 1 / nc
+        return [(name + sfx, group, fmep * share * visc, vnode, heat(sfx), regime)
+                for sfx, (visc, vnode) in ((sfx, at(sfx)) for sfx in cylinders)]
+
+    def at_liner(sfx):
+        return visc_factor(T(f"liner_mid{sfx}"), sp.Rational(1, 2)), f"liner_mid{sfx}"
+
+    def at_head(sfx):
+        T_head = (T(f"head_intake{sfx}") + T(f"head_exhaust{sfx}")) / 2
+        return visc_factor(T_head, 1), f"head_intake{sfx}"
+
+    def liner(sfx):
+        return {f"liner_top{sfx}": sp.Rational(1, 5), f"liner_mid{sfx}": sp.Rational(3, 5),
+                f"liner_bottom{sfx}": sp.Rational(1, 5)}
+
     terms = [
         ("crank_seals", "crankshaft", call("crankshaft_seal_fmep", S("BRG_DIA"), B, St, nc, C["C_cs"]), None,
          _spread(L, {"crankcase_lower": 1}), "boundary"),
@@ -234,19 +253,18 @@ def add_local_friction(g: EngineGraph, L, valvetrain_oil_node: str, big_end_node
                                  [(f"main_bearings_b{j}", f, 1 / nb) for j, f in enumerate(films, start=1)])],
         ("turbulent_dissipation", "crankshaft", call("crankshaft_turbulent_dissipation_fmep", Nf, S("BRG_DIA"), nb, nc,
                                                      C["C_td"]), None, to_films, "turbulent"),
-        ("piston_skirt", "reciprocating", call("piston_skirt_fmep", Nf, B, St, C["C_ps"])
-         * visc_factor(Tl, sp.Rational(1, 2)), liner_mid, liner, "hydrodynamic"),
-        ("piston_rings", "reciprocating", call("piston_ring_fmep", Nf, B, C["C_pr"])
-         * visc_factor(Tl, sp.Rational(1, 2)), liner_mid, liner, "hydrodynamic"),
+        *per_cylinder("piston_skirt", "reciprocating", call("piston_skirt_fmep", Nf, B, St, C["C_ps"]), at_liner,
+                      liner, "hydrodynamic"),
+        *per_cylinder("piston_rings", "reciprocating", call("piston_ring_fmep", Nf, B, C["C_pr"]), at_liner, liner,
+                      "hydrodynamic"),
         ("big_ends", "reciprocating", call("big_end_bearing_fmep", Nf, S("CRANKPIN_DIA"), S("CRANKPIN_LEN"), nc, B, St, nc,
                                            C["C_be"]) * visc_factor(T_film, 1), film, {big_end_node: 1}, "hydrodynamic"),
         ("cam_seals", "valvetrain", call("camshaft_seal_fmep", C["C_vs"]), None, vt_heat, "boundary"),
-        ("cam_bearings", "valvetrain", call("cam_bearing_fmep", Nf, S("N_cam_bearings"), B, St, nc, C["C_vb"])
-         * visc_factor(T_head, 1), head_intake, vt_heat, "hydrodynamic"),
+        *per_cylinder("cam_bearings", "valvetrain", call("cam_bearing_fmep", Nf, S("N_cam_bearings"), B, St, nc,
+                                                         C["C_vb"]), at_head, lambda sfx: vt_heat, "hydrodynamic"),
         ("flat_follower", "valvetrain", call("flat_follower_fmep", Nf, nv, St, nc, C["C_ff"]), None, vt_heat, "mixed"),
-        ("oscillating_hydrodynamic", "valvetrain", call("oscillating_hydrodynamic_fmep", Nf, S("MAX_VALVE_LIFT"), nv,
-                                                        B, St, nc, C["C_oh"]) * visc_factor(T_head, 1),
-         head_intake, vt_heat, "hydrodynamic"),
+        *per_cylinder("oscillating_hydrodynamic", "valvetrain", call("oscillating_hydrodynamic_fmep", Nf,
+                      S("MAX_VALVE_LIFT"), nv, B, St, nc, C["C_oh"]), at_head, lambda sfx: vt_heat, "hydrodynamic"),
         ("oscillating_mixed", "valvetrain", call("oscillating_mixed_fmep", Nf, S("MAX_VALVE_LIFT"), nv, St, nc,
                                                  C["C_om"]), None, vt_heat, "mixed"),
         ("coolant_pump", "auxiliary", call("coolant_pump_fmep", Nf, *pump["coolant_pump"]), None, {"coolant": 1},
