@@ -370,7 +370,7 @@ def cmd_sweep(args) -> int:
     import io
     import json
     from thermograph.compile import compile_graph
-    from thermograph.simulate.sweep import parse_varies, sweep, validate_values
+    from thermograph.simulate.sweep import held_numbers, parse_varies, sweep, validate_values
     graph = load_graph(args.workbook)
     op = graph.metadata.get("operating", {})
     start = args.start or str(op.get("start", "cold"))
@@ -383,8 +383,13 @@ def cmd_sweep(args) -> int:
         raise ThermographError("a sweep starts cold or from a temperature in degC (--start), not hot")
     vary = parse_varies(args.vary)
     validate_values(graph, vary)
+    held = held_numbers(graph, vary)
     scheduler = _scheduler(args)
     if not args.quiet:
+        if held:
+            print(f"thermograph: the sweep varies {', '.join(vary)}; the workbook holds these as numbers, the same in "
+                  f"every variant: {'; '.join(held)} (thermograph generate --set NAME=VALUE sizes them with it)",
+                  file=sys.stderr)
         n = 1
         for v in vary.values():
             n *= len(v)
@@ -405,7 +410,7 @@ def cmd_sweep(args) -> int:
     units.update({"fuel_g": "g", "friction_kJ": "kJ", "closure_relative": "-"})
     doc = {"engine": graph.name, "cycle": cycle.name, "start": start, "scheduler": res.scheduler,
            "vary": {k: v.tolist() for k, v in vary.items()}, "units": {k: units[k] for k in rows[0] if k in units},
-           "stats": res.stats,
+           "stats": res.stats, "held": held,
            "guard": {"ok": not problems, "problems": problems}, "variants": rows}
     with staged_outputs(out) as stage:  # both files or (Ctrl-C, error) the previous sweep's
         atomic_write_text(stage("sweep.csv"), buf.getvalue())

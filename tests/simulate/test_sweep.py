@@ -70,6 +70,25 @@ def test_counts_take_whole_values_and_a_generated_layout_is_not_varied():
         validate_values(g, parse_varies(["NUM_CYL=3:6:4"]))
 
 
+def test_a_dimension_sweep_names_the_rows_that_do_not_follow_it():
+    # generate sizes NUM_BEARINGS (NUM_CYL + 1), the sump oil, radiator, oil cooler flow and rated torque with
+    # the cylinder count (engine/generate.py); a sweep of NUM_CYL in a workbook keeps its numbers, and says so,
+    # while formula rows (NUM_JETS = NUM_CYL, N_cam_bearings) follow and are not listed
+    from thermograph.engine.viper import viper_engine
+    from thermograph.simulate.sweep import held_numbers
+    g = viper_engine()
+    held = held_numbers(g, {"NUM_CYL": [3, 4]})
+    assert held[0] == "NUM_BEARINGS 5" and "OIL_VOL 0.0045 m^3" in held and "UA_radiator 1200 W/K" in held
+    assert held[-1] == "the rated 340 N m (Operating max_torque_Nm)"
+    assert not any(h.startswith(("NUM_JETS", "N_cam_bearings", "NUM_VALVES")) for h in held)
+    # a bearing count written as a formula of the cylinders follows, so it is not listed
+    g2 = g.with_parameters(NUM_BEARINGS=sp.Symbol("NUM_CYL", real=True) + 1)
+    assert not any(h.startswith("NUM_BEARINGS") for h in held_numbers(g2, {"NUM_CYL": [3, 4]}))
+    # the bore keeps the valves and crank sized for the VIPER's bore; a coefficient's sweep holds nothing back
+    assert "IN_VALVE_DIA 0.035 m" in held_numbers(g, {"BORE": [0.085, 0.088]})
+    assert held_numbers(g, {"h_mist": [40, 50]}) == []
+
+
 def test_varied_values_print_as_typed():
     # linspace's 0.2 + 2 * 0.2 is 0.6000000000000001; the variant (and sweep.csv) hold 0.6
     assert list(parse_vary("eps_cooler=0.2:1.0:5")[1]) == [0.2, 0.4, 0.6, 0.8, 1.0]

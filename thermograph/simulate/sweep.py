@@ -117,6 +117,35 @@ def validate_values(graph, vary: Mapping[str, Sequence[float]]) -> None:
                 raise ThermographError(f"--vary {name} = {x:g}: {exc.message}", location=exc.location) from None
 
 
+def held_numbers(graph, vary: Mapping[str, Sequence[float]]) -> list[str]:
+    """What a sweep of a main dimension leaves as it is: the rows ``thermograph generate`` sizes with that
+    dimension (:mod:`thermograph.engine.generate`) that are numbers in this workbook, so the swept engines keep
+    them. Formula rows (NUM_JETS = NUM_CYL, V_SWEPT ...) follow the sweep; these do not.
+
+    NUM_CYL: NUM_BEARINGS (an inline engine's NUM_CYL + 1); NUM_CYL, BORE or STROKE (the swept volume): the sump
+    oil OIL_VOL, the radiator and oil cooler sizing, the rated torque; BORE or STROKE: the dimensions sized for
+    the bore and stroke (valves, spacing, crank and rod). Returns ``"NAME value unit"`` items, empty when the
+    sweep varies none of these dimensions."""
+    from thermograph.engine.generate import BORE_STROKE_SIZED, SCALED_WITH_DISPLACEMENT
+    varied = set(vary)
+    names: list[str] = []
+    if "NUM_CYL" in varied:
+        names.append("NUM_BEARINGS")
+    if varied & {"NUM_CYL", "BORE", "STROKE"}:
+        names += ["OIL_VOL", *SCALED_WITH_DISPLACEMENT]
+    if varied & {"BORE", "STROKE"}:
+        names += list(BORE_STROKE_SIZED)
+    out = []
+    for name in dict.fromkeys(names):
+        p = graph.parameters.get(name)
+        if name not in varied and p is not None and p.value.is_Number:
+            out.append(f"{name} {float(p.value):g}" + (f" {p.unit}" if p.unit else ""))
+    torque = graph.metadata.get("operating", {}).get("max_torque_Nm")
+    if varied & {"NUM_CYL", "BORE", "STROKE"} and torque is not None:
+        out.append(f"the rated {float(torque):g} N m (Operating max_torque_Nm)")
+    return out
+
+
 def grid(vary: Mapping[str, Sequence[float]]) -> list[dict]:
     """Every combination of the varied values (the last name varies fastest)."""
     names = list(vary)
