@@ -54,6 +54,7 @@ from scipy.integrate import BDF
 from thermograph.errors import ThermographError
 from thermograph.graph import parameters as parammod
 from thermograph.physics import bearings, coolant, friction, gas_side, jets, pumping
+from thermograph.physics.friction import constants as friction_constants
 
 ROOT = Path(__file__).resolve().parents[1]
 BAR = 1e5  # Pa
@@ -347,7 +348,7 @@ class Reference:
         f_cb = R["C_vb"] * p["N_cam_bearings"] / bss                   # x Nf x factor (head)
         nv, Lv = p["NUM_VALVES"], p["MAX_VALVE_LIFT"]
         f_ff = R["C_ff"] * nv / (S * ncyl)                             # x (1 + N0/Nf)
-        mm = friction._MM
+        mm = friction_constants._MM  # C_oh is in PNH's mm units
         f_oh = R["C_oh"] * (Lv * mm) ** 1.5 * nv / (B * mm * S * mm * ncyl)   # x sqrt(Nf) x factor (head)
         f_om = R["C_om"] * Lv * nv / (S * ncyl)                        # x (1 + N0/Nf)
         pumps = [[_default(fn, k) for k in ("alpha", "beta", "gamma")]

@@ -212,7 +212,7 @@ def test_code_digest_follows_the_physics_source(tmp_path, monkeypatch):
     cache.code_digest.cache_clear()
     try:
         before = cache.code_digest()
-        f = root / "physics" / "friction.py"
+        f = root / "physics" / "friction" / "pumps.py"  # a module inside a physics package counts too
         f.write_text(f.read_text().replace("alpha=8.0", "alpha=8.5"))
         cache.code_digest.cache_clear()
         assert cache.code_digest() != before

@@ -287,7 +287,9 @@ def test_pnh_valvetrain_constants_match_shipped_table():
     from pathlib import Path
 
     import pandas as pd
-    d = pd.read_csv(Path(f.__file__).parent / "data" / "pnh_valvetrain_constants.csv", comment="#")
+
+    import thermograph.physics
+    d = pd.read_csv(Path(thermograph.physics.__file__).parent / "data" / "pnh_valvetrain_constants.csv", comment="#")
     row = d.set_index("valvetrain").loc["DOHC-direct"]
     assert f.PNH_1989["C_ff"] == pytest.approx(row["C_ff"] * 1e-3)
     assert f.PNH_1989["C_rf"] == pytest.approx(row["C_rf"] * 1e-3)

@@ -224,7 +224,7 @@ def add_local_friction(g: EngineGraph, L, valvetrain_oil_node: str, big_end_node
     to_films = {f: (1 if len(films) == 1 else sp.Rational(1, len(films))) for f in films}
     cylinders = _cylinders(L)
     C = add_friction_constants(g, REVISED, "thesis Table 4.1, revised (C_ps and C_pr swapped back to their terms: "
-                                           "physics/friction.py)")
+                                           "physics/friction/constants.py)")
     pump = add_pump_constants(g)
 
     def per_cylinder(name, group, fmep, at, heat, regime):

@@ -77,7 +77,9 @@ def _collect() -> dict[str, Correlation]:
     for mod in _MODULES:
         short = mod.__name__.rsplit(".", 1)[-1]
         for name, fn in vars(mod).items():
-            if not inspect.isfunction(fn) or fn.__module__ != mod.__name__:
+            # a package (friction) offers what its modules define, under the package's name
+            if not inspect.isfunction(fn) or not (fn.__module__ == mod.__name__
+                                                  or fn.__module__.startswith(mod.__name__ + ".")):
                 continue
             ok = _eligible(fn)
             if ok:
