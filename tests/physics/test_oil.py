@@ -182,7 +182,10 @@ def _public_functions():
     from thermograph.physics import coolant, exhaust, friction, fuel, pumping
     for mod in (oil, coolant, friction, fuel, pumping, exhaust):
         for name, obj in vars(mod).items():
-            if inspect.isfunction(obj) and not name.startswith("_") and obj.__module__ == mod.__name__:
+            if not inspect.isfunction(obj) or name.startswith("_"):
+                continue
+            # a package (friction) counts with the functions its modules define
+            if obj.__module__ == mod.__name__ or obj.__module__.startswith(mod.__name__ + "."):
                 yield f"{mod.__name__.rsplit('.', 1)[1]}.{name}", obj
 
 
