@@ -158,11 +158,12 @@ def test_link_is_antisymmetric_and_zero_at_equal_temperatures():
     assert sp.simplify(terms_l + terms_b) == 0
 
 
-def test_second_compile_comes_from_the_cache_and_agrees():
+def test_second_compile_comes_from_the_cache_and_agrees(tmp_path, monkeypatch):
+    monkeypatch.setenv("THERMOGRAPH_CACHE", str(tmp_path))  # an empty cache: the first compile generates code
     g = engine()
     first = compile_graph(g)
     second = compile_graph(g)
-    assert second.info.cached and not first.info.cached or first.info.cached
+    assert not first.info.cached and second.info.cached
     z = np.concatenate([np.full(first.n, 330.0), np.zeros(first.q)])
     u = np.array([1500.0, 293.15])
     np.testing.assert_array_equal(first.rhs(0, z, u, np.zeros(0)), second.rhs(0, z, u, np.zeros(0)))

@@ -33,8 +33,11 @@ def test_a_generated_engine_has_its_own_name_rated_range_and_cooling_size(tmp_pa
 
 
 def test_generate_keeps_the_viper_when_nothing_changes():
+    from thermograph.engine.viper import viper_engine
     g, notes = generate("viper")
     v = resolve(g.parameters)
+    # the same structure as the shipped engine's, whose mass engines/README.md states as 53.0 kg (issue 4)
+    assert v["M_METAL"] == pytest.approx(resolve(viper_engine().parameters)["M_METAL"], rel=1e-12)
     assert v["UA_radiator"] == pytest.approx(1200.0) and v["M_METAL"] == pytest.approx(53.0, abs=0.05)
     assert g.metadata["operating"]["max_torque_Nm"] == pytest.approx(340.0, abs=0.1)
 

@@ -385,15 +385,34 @@ def test_non_formula_cells(cell, found):
         parse_formula(cell, names=NAMES, location="Parameters!C7")
 
 
+_FORBIDDEN_CALLS = {"eval", "exec", "compile", "sympify", "parse_expr", "__import__", "literal_eval"}
+
+
+def _forbidden_calls(source: str) -> list:
+    """Calls by name or attribute (sp.sympify, builtins.eval, sympy_parser.parse_expr ...) that evaluate text;
+    re.compile builds a regular expression, not code."""
+    import ast
+    found = []
+    for node in ast.walk(ast.parse(source)):
+        if not isinstance(node, ast.Call):
+            continue
+        f = node.func
+        name = f.id if isinstance(f, ast.Name) else f.attr if isinstance(f, ast.Attribute) else None
+        owner = f.value.id if isinstance(f, ast.Attribute) and isinstance(f.value, ast.Name) else None
+        if name in _FORBIDDEN_CALLS and not (name == "compile" and owner == "re"):
+            found.append((node.lineno, ast.unparse(node)[:60]))
+    return found
+
+
 def test_the_parser_source_has_no_eval_exec_or_sympify():
     import inspect
 
-    from thermograph.sheets import formula, functions
-
-    call = re.compile(r"(?<![.\w])(eval|exec|compile|sympify|parse_expr|__import__)\s*\(")
-    for module in (formula, functions):
-        found = [line for line in inspect.getsource(module).splitlines() if call.search(line)]
-        assert not found, (module.__name__, found)
+    from thermograph.sheets import excel_print, formula, functions
+    for module in (formula, functions, excel_print):
+        assert not _forbidden_calls(inspect.getsource(module)), module.__name__
+    # what the check sees: bare and attribute calls, not a regular expression's compile
+    assert [n for n, _ in _forbidden_calls("a = sp.sympify(t)\nb = builtins.eval(t)\nc = eval(t)\n"
+                                             "d = re.compile(t)\ne = compile(t, 'f', 'exec')")] == [1, 2, 3, 5]
 
 
 def test_sympify_and_eval_are_never_reached(monkeypatch):

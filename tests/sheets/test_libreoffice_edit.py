@@ -60,3 +60,15 @@ def test_bore_edited_and_saved_by_libreoffice_changes_what_thermograph_computes(
     moved = {k for k in before if not math.isclose(before[k], after[k], rel_tol=1e-12, abs_tol=0.0)}
     assert {"BORE", "V_SWEPT"} <= moved
     assert "STROKE" not in moved and "OIL_VOL" not in moved
+
+
+def test_libreoffice_computes_parameter_formulas_like_thermograph(tmp_path):
+    from thermograph.sheets.template import new_workbook
+    path = new_workbook(tmp_path / "t.xlsx")
+    _soffice(tmp_path, "--convert-to", "xlsx:Calc MS Excel 2007 XML", "--outdir", str(tmp_path / "out"), str(path))
+    ws = openpyxl.load_workbook(tmp_path / "out" / "t.xlsx", data_only=True)["Parameters"]
+    office = {r[0]: r[1] for r in ws.iter_rows(min_row=2, max_col=2, values_only=True)}
+    ours = resolve(read_workbook(path).parameters)
+    # V_d = 4 pi BORE^2/4 STROKE = 1.99638e-3 m^3 by hand; LibreOffice evaluates it through the defined names
+    assert math.isclose(office["V_d"], 4 * math.pi * 0.0875 ** 2 / 4 * 0.083, rel_tol=1e-14)
+    assert math.isclose(office["V_d"], ours["V_d"], rel_tol=1e-14)

@@ -321,23 +321,6 @@ def test_cli_new(tmp_path, capsys):
     assert read_workbook(path).name == "my_engine"
 
 
-@pytest.mark.skipif(__import__("shutil").which("soffice") is None, reason="LibreOffice not installed")
-def test_libreoffice_computes_parameter_formulas_like_thermograph(tmp_path):
-    import subprocess
-    from thermograph.graph.parameters import resolve
-    from thermograph.sheets.template import new_workbook
-    path = new_workbook(tmp_path / "t.xlsx")
-    subprocess.run(["soffice", "--headless", f"-env:UserInstallation=file://{tmp_path}/profile",
-                    "--convert-to", "xlsx:Calc MS Excel 2007 XML", "--outdir", str(tmp_path / "out"), str(path)],
-                   check=True, capture_output=True, timeout=120)
-    ws = openpyxl.load_workbook(tmp_path / "out" / "t.xlsx", data_only=True)["Parameters"]
-    office = {r[0]: r[1] for r in ws.iter_rows(min_row=2, max_col=2, values_only=True)}
-    ours = resolve(read_workbook(path).parameters)
-    # V_d = 4 pi BORE^2/4 STROKE = 1.99638e-3 m^3 by hand; LibreOffice evaluates it through the defined names
-    assert math.isclose(office["V_d"], 4 * math.pi * 0.0875 ** 2 / 4 * 0.083, rel_tol=1e-14)
-    assert math.isclose(office["V_d"], ours["V_d"], rel_tol=1e-14)
-
-
 def test_a_friction_row_added_to_the_viper_workbook_moves_its_fuel(tmp_path):
     # VIPER's fuel reads FMEP_total, the built-in sum of every Friction row: a row added in the workbook must
     # raise the fuel (before, the Signals sheet held a written-out sum and the fuel ignored the new row)

@@ -133,7 +133,6 @@ def test_serial_sweep_reaches_the_steady_states():
 
 
 def test_local_cluster_gives_the_serial_numbers():
-    pytest.importorskip("dask.distributed")
     m = _model()
     sched = Schedule({"T_amb": T_AMB})
     vary = {"h": np.linspace(4.0, 20.0, 5), "C": [100.0, 300.0]}

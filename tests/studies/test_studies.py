@@ -139,9 +139,10 @@ def test_bulk_oil_model_responds_later_and_less_to_the_plunge(demo_results):
     assert r.value("peak rise, local minus bulk") > 0
 
 
-def test_liner_offset_changes_friction_more_on_the_demo(demo_results):
+def test_a_warmer_liner_or_bearing_oil_each_lowers_the_demos_friction(demo_results):
     r = demo_results[1]["local-temperature"]
-    # +10 K lowers viscosity, so both variants must reduce friction
+    # +10 K lowers viscosity, so both variants must reduce friction; which reduces it more depends on the
+    # engine (the VIPER's liner advantage, thesis Section 4.7, is checked in test_thesis_bands.py)
     assert r.value("friction reduction, +10 K on the mid-stroke liner") > 0
     assert r.value("friction reduction, +10 K on the bearing oil") > 0
 

@@ -108,6 +108,7 @@ def test_cli_compare_and_diagnose(tmp_path, capsys):
                 assert v["model"] == pytest.approx(own, abs=1.0), (s, level)
                 assert v["difference"] == pytest.approx(v["model"] - v["measured"], abs=1e-9)
     assert all(v["difference"] is None or v["difference"] > 0 for v in sump.values())
+    assert any(v["difference"] is not None for v in sump.values()), "model and test bed both pass some level"
     assert "Warm-up timing" in (tmp_path / "c" / "comparison.html").read_text()
     assert main(["diagnose", "demo", "--measurements", str(f), "--out", str(tmp_path / "d"), "--apply", "1",
                  "--quiet"]) == 0
@@ -160,7 +161,6 @@ def test_sizes_of_the_fast_cases():
 def test_fits_on_a_dask_local_cluster_equal_the_serial_run():
     # issue 8: the fits' batches fan out as chunks of columns on a LocalCluster (2 worker processes); the same
     # chunks computed here give the same numbers, bit for bit
-    pytest.importorskip("dask.distributed")
     meas = measurements("sump_mass", {"k_sump_mass": 0.6}, TEMPERATURES, ANEDC, seed=2)
     serial = diagnose(engine(), meas, scheduler="serial", chunk=64)
     dist = diagnose(engine(), meas, scheduler="local", n_workers=2, chunk=64)

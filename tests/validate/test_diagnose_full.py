@@ -34,7 +34,8 @@ def test_library_effect_ranked_first(key, values, signals, cycle):
         if d.significant and d.order[0] == key:
             first += 1
             a = apply_candidate(d, 1)
-            if all(a.after[s]["overall"]["rmse"] <= 1.5 * d.comparison.noise[s] for s in _affected(d)):
+            affected = _affected(d)  # all([]) is True: a seed with no signal above the noise has not "fallen"
+            if affected and all(a.after[s]["overall"]["rmse"] <= 1.5 * d.comparison.noise[s] for s in affected):
                 fallen += 1
     assert first >= 9, f"{key} on {cycle}: ranked first in {first} of 10"
     assert fallen >= first - 1, f"{key} on {cycle}: error within 1.5x noise after --apply in {fallen} of {first}"

@@ -25,6 +25,7 @@ FRICTION = ("FMEP:total", "fuel", "T:coolant", "T:sump")
 ANEDC, FIXED = "anedc", "fixed:2000:30:1500"
 #: seeds per case (10 for the 9-of-10 criterion; fewer for a quicker look)
 SEEDS = range(int(os.environ.get("THERMOGRAPH_VIPER_SEEDS", "10")))
+assert len(SEEDS) >= 1, "THERMOGRAPH_VIPER_SEEDS must be at least 1: with no seed the criteria hold vacuously"
 
 CASES = [
     ("turbo_oil_heat", {"UA_turbo_oil": 1.0}, TEMPERATURES, (ANEDC, FIXED)),
@@ -77,7 +78,9 @@ def test_viper_library_effect_ranked_first(key, values, signals, cycle):
         if d.significant and d.order[0] == key:
             first += 1
             a = apply_candidate(d, 1)
-            fallen += all(a.after[s]["overall"]["rmse"] <= 1.5 * d.comparison.noise[s] for s in _affected(d))
+            affected = _affected(d)  # all([]) is True: a seed with no signal above the noise has not "fallen"
+            fallen += bool(affected) and all(a.after[s]["overall"]["rmse"] <= 1.5 * d.comparison.noise[s]
+                                             for s in affected)
     n = len(SEEDS)
     assert first >= 0.9 * n, f"{key} on {cycle}: ranked first in {first} of {n}"
     assert fallen >= first - 1, f"{key} on {cycle}: within 1.5x noise after --apply in {fallen} of {first}"

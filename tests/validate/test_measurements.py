@@ -197,7 +197,7 @@ def test_missing_file(tmp_path):
 
 
 def test_xlsx_and_round_trip(tmp_path):
-    openpyxl = pytest.importorskip("openpyxl")
+    import openpyxl  # a dependency of thermograph
     wb = openpyxl.Workbook()
     ws = wb.active
     ws.title = "Measurements"
