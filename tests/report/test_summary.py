@@ -222,3 +222,36 @@ def test_a_friction_terms_viscosity_nodes_are_what_its_fmep_reads():
     assert _viscosity_nodes(g, fr["cam_bearings"]) == ["head_exhaust", "head_intake"]
     assert _viscosity_nodes(g, fr["piston_skirt"]) == ["liner_mid"]
     assert _viscosity_nodes(g, fr["crank_seals"]) == []  # boundary lubrication: no viscosity
+
+
+def test_a_fuel_loop_that_has_not_converged_is_a_caution():
+    from thermograph.report.summary import FUEL_LOOP_TOLERANCE, _fuel_loop_note
+    t = np.array([0.0, 1.0, 2.0, 3.0])
+    m2 = np.array([1.0e-3, 1.0e-3, 2.0e-3, 1.0e-3])
+    # Newton from the shipped cycles: the last step under 1e-3 of the flow, no note
+    assert _fuel_loop_note(t, {"m_fuel_1": m2, "m_fuel_2": m2 * (1 + 1e-3)}) is None
+    # a last step of 2 % at t = 2 s, and a negative last iterate at t = 3 s: two samples, 1.5 s by the trapezoids
+    m3 = np.array([1.0e-3, 1.0e-3, 2.0e-3 * (1 + 2 * FUEL_LOOP_TOLERANCE), -1e-4])
+    note = _fuel_loop_note(t, {"m_fuel_1": m2 * 0.5, "m_fuel_2": m2, "m_fuel_3": m3})  # the last two iterates
+    assert note.startswith("The fuel-pumping loop (Eq. 3.37, 6.4-6.6) had not converged from t = 2 s, for 1.5 s")
+    assert "(2 output samples)" in note
+    assert _fuel_loop_note(t, {"m_fuel": m3}) is None  # an engine without the loop's iterates
+
+
+def test_the_viper_at_full_load_from_minus_30_degc_says_its_fuel_loop_failed(monkeypatch):
+    # -30 degC oil is ~850 x as viscous as at 90 degC (Vogel, Table 4.4): at 6000 rev/min and 250 N m the friction
+    # (36 bar FMEP at the start) asks an indicated load the pumping model cannot give; from 25 degC it converges.
+    # The cold run also leaves the physical bounds (which the run prints), so the strict guard of the tests is off
+    monkeypatch.setenv("THERMOGRAPH_STRICT", "0")
+    from thermograph.compile import compile_graph
+    from thermograph.engine.cycles import get_cycle
+    from thermograph.engine.viper import viper_engine
+    from thermograph.report.summary import engine_summary
+    from thermograph.simulate import Schedule, simulate
+    model = compile_graph(viper_engine())
+    cautions = {}
+    for T in (243.15, 298.15):
+        sched = Schedule.from_cycle(get_cycle("fixed:6000:250:20"))
+        sched.signals["T_amb"] = T
+        cautions[T] = [c for c in engine_summary(simulate(model, sched, start=T))["cautions"] if "fuel-pumping" in c]
+    assert len(cautions[243.15]) == 1 and cautions[298.15] == []

@@ -163,3 +163,29 @@ def test_scipys_steppers_see_a_heater_that_switches_on_after_a_standstill(method
     want = 50.0 * (1 - np.exp(-(600.0 - 9.5) / 100.0))  # the 1 Hz ramp from 9 to 10 s: a step at 9.5 s
     assert T[600] - T_AMB == pytest.approx(want, abs=0.05)
 
+
+
+@pytest.mark.parametrize("undefined", ["nan", "complex"])
+def test_a_stage_outside_the_range_rejects_the_step_and_the_run_goes_on(monkeypatch, undefined):
+    # a trial stage of a long step may leave the physical range, where a correlation is undefined: NaN in NumPy,
+    # a complex number from a fractional power of a negative Python float (the scalar right-hand side); the
+    # stepper then tries the step shorter, as for a large error estimate, without a ComplexWarning, and the
+    # free decay T - T_amb = 100 exp(-t/tau) comes out as without the fault
+    import warnings
+    m = compile_graph(_lump())
+    ref = simulate(m, Schedule({"P": 0.0}), 200.0, start=T0)
+    real, calls = m.rhs, {"n": 0}
+
+    def once_undefined(t, z, u, s, *rest):
+        calls["n"] += 1
+        out = real(t, z, u, s, *rest)
+        if calls["n"] != 3:  # the second stage of the first step
+            return out
+        return np.full_like(out, np.nan) if undefined == "nan" else out + (-1.0) ** 0.5  # Python: complex
+    monkeypatch.setattr(m, "rhs", once_undefined)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", np.exceptions.ComplexWarning)
+        r = simulate(m, Schedule({"P": 0.0}), 200.0, start=T0)
+    assert r.stats.nreject == ref.stats.nreject + 1
+    exact = T_AMB + (T0 - T_AMB) * np.exp(-200.0 / (C / G))
+    assert abs(r.T[0, -1] - exact) < 1e-2 and abs(ref.T[0, -1] - exact) < 1e-2

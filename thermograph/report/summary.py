@@ -191,6 +191,32 @@ def _boiling_coolant_note(model, obs) -> str | None:
             "walls, Eq. 3.12, not bulk boiling), so the run is outside what it describes.")
 
 
+#: The fuel-pumping loop's last Newton step, relative to the fuel flow, above which the loop has not converged
+#: (on the shipped cycles the last step is below 1e-3; Newton's error after it is about its square). [-]
+FUEL_LOOP_TOLERANCE = 1e-2
+
+
+def _fuel_loop_note(t, obs) -> str | None:
+    """A note when the fuel-pumping loop (Eq. 3.37 with PMEP of the fuel's air, Eq. 6.4-6.6: the Newton iterates
+    ``m_fuel_0`` .. ``m_fuel_k``) has not converged, or ends at a negative flow: there the fuel, the air and the
+    gas-side heat are not the model's (an indicated load far beyond the pumping model, e.g. friction extrapolated
+    to a -30 degC start at full load)."""
+    iterates = sorted((int(k.rsplit("_", 1)[1]), k) for k in obs
+                      if k.startswith("m_fuel_") and k.rsplit("_", 1)[1].isdigit())
+    if len(iterates) < 2:
+        return None
+    last, before = obs[iterates[-1][1]], obs[iterates[-2][1]]
+    bad = (np.abs(last - before) > FUEL_LOOP_TOLERANCE * np.abs(last)) | (last < 0.0)
+    if not bad.any():
+        return None
+    first = float(t[np.argmax(bad)])
+    share = _integral(t, bad.astype(float)) if len(t) > 1 else 0.0
+    return (f"The fuel-pumping loop (Eq. 3.37, 6.4-6.6) had not converged from t = {first:.4g} s, for {share:.4g} s "
+            f"of the run in all ({int(bad.sum())} output samples): the load asked of the engine, with its friction, "
+            "is beyond what the pumping model describes, so the fuel, the air and the gas-side heat there are not "
+            "the model's.")
+
+
 def _fuel_cut_time(t, obs, inputs) -> float | None:
     """Time [s] the engine turns with its fuel cut off (overrun, a motored test)."""
     if "fuel" not in obs or "N" not in inputs:
@@ -353,7 +379,8 @@ def engine_summary(result, cycle=None, start=None) -> dict:
         notes.append(f"The cycle asks for {e['vehicle_brakes']:.4g} kJ more braking than the motored engine "
                      "absorbs (its friction and pumping): the vehicle's brakes take it.")
     # where the run leaves what the model was checked against
-    out["cautions"] = [c for c in (_cold_friction_note(g, obs), _boiling_coolant_note(model, obs)) if c]
+    out["cautions"] = [c for c in (_cold_friction_note(g, obs), _boiling_coolant_note(model, obs),
+                                   _fuel_loop_note(t, obs)) if c]
     notes.extend(out["cautions"])
     inexact = [name for name, grp in out["groups"].items() if not grp["exact"]]
     if inexact:

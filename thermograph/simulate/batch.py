@@ -205,6 +205,10 @@ def parameter_matrix(model, variants: Sequence[Mapping[str, float]]) -> np.ndarr
     return np.asarray(model._mod.parameters(model._full_from_base(Pb)), dtype=float)
 
 
+class _NonFinite(rosenbrock.NonFinite):
+    """Non-finite derivatives of some variants: (message, time [s])."""
+
+
 def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float | None = None, start="cold", *,
                    rtol: float | None = None, atol: float | None = None, output_dt: float = 1.0,
                    tolerance: str = "each", audit: bool = True) -> BatchResult:
@@ -289,10 +293,10 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
     def fun(t, z):
         u = inputs(t)
         d = model.rhs(t, z.reshape(n + q, B), u, s0, P, K)[: n + q]
-        if not np.all(np.isfinite(d)):
+        if not np.all(np.isfinite(d)):  # at a trial stage the stepper retries shorter; else it ends the run
             bad = np.flatnonzero(~np.all(np.isfinite(d), axis=0))
-            raise SimulationError(f"non-finite temperature derivatives in variant(s) {bad[:10].tolist()} "
-                                  f"({variants[bad[0]]})", location=f"t = {t:.3f} s")
+            raise _NonFinite(f"non-finite temperature derivatives in variant(s) {bad[:10].tolist()} "
+                             f"({variants[bad[0]]})", t)
         return np.ascontiguousarray(d).ravel()
 
     def jac(t, z):
@@ -332,6 +336,8 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
                                  solver_stats, emit, knots=track.interior(), state=wstate)
         except rosenbrock.Stalled as exc:
             raise SimulationError(f"the solver stopped: {exc.message}", location=f"t = {exc.t:.3f} s") from None
+        except _NonFinite as exc:
+            raise SimulationError(exc.args[0], location=f"t = {exc.args[1]:.3f} s") from None
         solver_stats.segments += 1
         t0, z = float(t1), Zout[:, k_out[0] - 1].copy()
     stats = {"nfev": solver_stats.nfev, "njev": solver_stats.njev, "nlu": solver_stats.nlu,

@@ -84,6 +84,12 @@ REUSE = 2.0
 _SAFETY, _GROW, _SHRINK = 0.9, 3.0, 0.2
 
 
+class NonFinite(Exception):
+    """Raised by ``fun`` when the right-hand side is not finite. At a stage of a trial step (a state the method
+    only tries, which a too-long step can carry outside the physical range) the step is rejected and tried
+    shorter; at the start of a step, an accepted state, it ends the integration."""
+
+
 class Stalled(Exception):
     """The step size fell below what the time resolution allows."""
 
@@ -233,7 +239,7 @@ def integrate(fun, jac, t0, t1, z0, algebra, rtol, atol, max_step, t_out, events
     stats.nfev += 1
     h = state.get("h") or _initial_step(la, z, f, rtol, atol, t1 - t0)
     J, age, W_inv, lu_h = state.get("J"), state.get("age", 0), None, None
-    rejected = 0
+    rejected, fault = 0, None
     g_old = [ev(t, z) for ev in events]
     i_out = 0
     K = np.empty((4, nz))
@@ -247,21 +253,29 @@ def integrate(fun, jac, t0, t1, z0, algebra, rtol, atol, max_step, t_out, events
             if last:
                 hh = t_stop - t
             if hh < 1e-10 * max(1.0, abs(t)):
+                if fault is not None:  # shortened to nothing by stages that were not finite: the model is undefined
+                    raise fault        # there, which says more than a stalled solver
                 raise Stalled(t, f"step size {hh:.3g} s too small at t = {t:.6g} s")
             if lu_h is None or not 1.0 / REUSE <= hh / lu_h <= REUSE:
                 W_inv, lu_h = la.factor(J, GAMMA * hh), hh
                 stats.nlu += 1
             # the matrix of the W-method is (lu_h / hh) J: with it, I - gamma hh A is the matrix inverted
             # for lu_h, and the stages' A-terms are lu_h J (the method's order holds for any A)
-            for i in range(4):
-                if i:
-                    r = hh * fun(t + C[i] * hh, z + A[i, :i] @ K[:i])
-                    stats.nfev += 1
-                    K[i] = la.stage(W_inv, J, r, G[i, :i] @ K[:i], lu_h)
-                else:
-                    K[i] = la.stage(W_inv, J, hh * f, None, lu_h)
-            z_new = z + B @ K
-            en = la.rms(((B - B_HAT) @ K) / la.scale(z, z_new, f, t + hh - t_start, rtol, atol))
+            try:
+                for i in range(4):
+                    if i:
+                        r = hh * fun(t + C[i] * hh, z + A[i, :i] @ K[:i])
+                        stats.nfev += 1
+                        K[i] = la.stage(W_inv, J, r, G[i, :i] @ K[:i], lu_h)
+                    else:
+                        K[i] = la.stage(W_inv, J, hh * f, None, lu_h)
+                z_new = z + B @ K
+                en = la.rms(((B - B_HAT) @ K) / la.scale(z, z_new, f, t + hh - t_start, rtol, atol))
+            except NonFinite as exc:  # a stage left the physical range: the step was too long
+                stats.nfev += 1
+                en, fault = np.nan, exc
+            else:
+                fault = None
             if not en <= 1.0:  # also catches a nan from a stage that left the physical range
                 h = hh * max(_SHRINK, _SAFETY * en ** (-1.0 / ORDER)) if np.isfinite(en) else hh * _SHRINK
                 rejected += 1

@@ -32,7 +32,7 @@ from thermograph.simulate.results import Result, SolverStats
 KELVIN = 273.15
 
 
-class _Fault(Exception):
+class _Fault(rosenbrock.NonFinite):
     def __init__(self, t, bad, integrals=(), z=None, u=None):
         self.t, self.bad, self.integrals, self.z, self.u = t, bad, list(integrals), z, u
 
@@ -145,6 +145,8 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
                 tick["wall"] = now
                 progress(t, t_end)
         dz = model.rhs(t, z, inputs(t), s_cur)
+        if dz.dtype.kind == "c":  # a fractional power of a negative Python float at a state outside the range
+            dz = np.where(dz.imag == 0, dz.real, np.nan)
         # one sum is finite only if every derivative is (or they overflow together): the full test only then
         if not math.isfinite(dz.sum()) and not np.all(np.isfinite(dz)):
             bad = [model.states[i] for i in np.flatnonzero(~np.isfinite(dz[: model.n]))]
