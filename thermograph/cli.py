@@ -174,7 +174,10 @@ def cmd_run(args) -> int:
     except SimulationError as exc:
         if exc.partial is not None:
             exc.partial.to_csv(out / "timeseries.csv")
-            raise ThermographError(f"{exc} (results up to that time are in {out / 'timeseries.csv'})") from None
+            from thermograph.report.summary import fuel_loop_note
+            why = fuel_loop_note(exc.partial.time, exc.partial.observables)  # a load beyond the fuel model
+            raise ThermographError(f"{exc} (results up to that time are in {out / 'timeseries.csv'})"
+                                   + (f". {why}" if why else "")) from None
         raise
     finally:
         if bar is not None:

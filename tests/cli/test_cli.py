@@ -286,3 +286,19 @@ def test_a_run_whose_coolant_passes_its_saturation_temperature_is_cautioned(tmp_
     assert main(["run", "cvh", "--cycle", "fixed:2000:30:60", "--start", "90", "--out", str(tmp_path / "b"),
                  "--quiet"]) == 0
     assert json.loads((tmp_path / "b" / "summary.json").read_text())["cautions"] == []
+
+
+def test_a_run_that_stops_says_when_its_fuel_loop_had_failed(tmp_path, capsys, monkeypatch):
+    # a 6-cylinder CVH at 6000 rev/min and 250 N m from -30 degC: the friction extrapolated to oil ~850 x as viscous
+    # as at 90 degC (Vogel, Table 4.4) asks an indicated load the fuel-pumping loop cannot meet, and the gas-side
+    # heat of its diverged fuel flow stops the solver; the error says both, and keeps the results up to then
+    from thermograph.cli import main
+    from thermograph.engine.generate import generate
+    from thermograph.sheets.workbook import write_workbook
+    monkeypatch.setenv("THERMOGRAPH_STRICT", "0")
+    path = write_workbook(generate("cvh", {"NUM_CYL": 6})[0], tmp_path / "i6.xlsx")
+    code = main(["run", str(path), "--cycle", "fixed:6000:250:300", "--start", "-30", "--out", str(tmp_path / "o"),
+                 "--quiet"])
+    err = capsys.readouterr().err
+    assert code != 0 and "the solver stopped" in err and "The fuel-pumping loop (Eq. 3.37, 6.4-6.6) had not" in err
+    assert (tmp_path / "o" / "timeseries.csv").exists()

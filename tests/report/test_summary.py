@@ -225,17 +225,17 @@ def test_a_friction_terms_viscosity_nodes_are_what_its_fmep_reads():
 
 
 def test_a_fuel_loop_that_has_not_converged_is_a_caution():
-    from thermograph.report.summary import FUEL_LOOP_TOLERANCE, _fuel_loop_note
+    from thermograph.report.summary import FUEL_LOOP_TOLERANCE, fuel_loop_note
     t = np.array([0.0, 1.0, 2.0, 3.0])
     m2 = np.array([1.0e-3, 1.0e-3, 2.0e-3, 1.0e-3])
     # Newton from the shipped cycles: the last step under 1e-3 of the flow, no note
-    assert _fuel_loop_note(t, {"m_fuel_1": m2, "m_fuel_2": m2 * (1 + 1e-3)}) is None
+    assert fuel_loop_note(t, {"m_fuel_1": m2, "m_fuel_2": m2 * (1 + 1e-3)}) is None
     # a last step of 2 % at t = 2 s, and a negative last iterate at t = 3 s: two samples, 1.5 s by the trapezoids
     m3 = np.array([1.0e-3, 1.0e-3, 2.0e-3 * (1 + 2 * FUEL_LOOP_TOLERANCE), -1e-4])
-    note = _fuel_loop_note(t, {"m_fuel_1": m2 * 0.5, "m_fuel_2": m2, "m_fuel_3": m3})  # the last two iterates
+    note = fuel_loop_note(t, {"m_fuel_1": m2 * 0.5, "m_fuel_2": m2, "m_fuel_3": m3})  # the last two iterates
     assert note.startswith("The fuel-pumping loop (Eq. 3.37, 6.4-6.6) had not converged from t = 2 s, for 1.5 s")
     assert "(2 output samples)" in note
-    assert _fuel_loop_note(t, {"m_fuel": m3}) is None  # an engine without the loop's iterates
+    assert fuel_loop_note(t, {"m_fuel": m3}) is None  # an engine without the loop's iterates
 
 
 def test_the_viper_at_full_load_from_minus_30_degc_says_its_fuel_loop_failed(monkeypatch):

@@ -196,7 +196,7 @@ def _boiling_coolant_note(model, obs) -> str | None:
 FUEL_LOOP_TOLERANCE = 1e-2
 
 
-def _fuel_loop_note(t, obs) -> str | None:
+def fuel_loop_note(t, obs) -> str | None:
     """A note when the fuel-pumping loop (Eq. 3.37 with PMEP of the fuel's air, Eq. 6.4-6.6: the Newton iterates
     ``m_fuel_0`` .. ``m_fuel_k``) has not converged, or ends at a negative flow: there the fuel, the air and the
     gas-side heat are not the model's (an indicated load far beyond the pumping model, e.g. friction extrapolated
@@ -380,7 +380,7 @@ def engine_summary(result, cycle=None, start=None) -> dict:
                      "absorbs (its friction and pumping): the vehicle's brakes take it.")
     # where the run leaves what the model was checked against
     out["cautions"] = [c for c in (_cold_friction_note(g, obs), _boiling_coolant_note(model, obs),
-                                   _fuel_loop_note(t, obs)) if c]
+                                   fuel_loop_note(t, obs)) if c]
     notes.extend(out["cautions"])
     inexact = [name for name, grp in out["groups"].items() if not grp["exact"]]
     if inexact:
