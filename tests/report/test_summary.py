@@ -179,20 +179,27 @@ def test_warm_up_milestones_against_the_matrix_exponential(hostile_run):
     assert set(s["warm_up"]["nodes"]) == set(s["key_nodes"])
 
 
+def _soaked_summaries(graph, cycle, temperatures, key, words):
+    """The ``key`` entries (notes, cautions) containing ``words`` of runs of ``cycle`` soaked at each
+    temperature [K]."""
+    from thermograph.compile import compile_graph
+    from thermograph.engine.cycles import get_cycle
+    from thermograph.report.summary import engine_summary
+    from thermograph.simulate import Schedule, simulate
+    model = compile_graph(graph)
+    out = {}
+    for T in temperatures:
+        sched = Schedule.from_cycle(get_cycle(cycle))
+        sched.signals["T_amb"] = T
+        out[T] = [n for n in engine_summary(simulate(model, sched, start=T))[key] if words in n]
+    return out
+
+
 def test_a_start_colder_than_the_friction_model_was_checked_at_gets_a_note():
     # the thesis checks the friction model on warm-ups from 20-25 degC (Sections 4.6-4.7, 7.1); a -7 degC soak
     # extrapolates it, a 25 degC start does not
-    from thermograph.compile import compile_graph
-    from thermograph.engine.cycles import get_cycle
     from thermograph.engine.demo import demo_engine
-    from thermograph.report.summary import engine_summary
-    from thermograph.simulate import Schedule, simulate
-    model = compile_graph(demo_engine())
-    notes = {}
-    for T in (266.15, 298.15):
-        sched = Schedule.from_cycle(get_cycle("fixed:1500:40:60"))
-        sched.signals["T_amb"] = T
-        notes[T] = [n for n in engine_summary(simulate(model, sched, start=T))["notes"] if "checked against" in n]
+    notes = _soaked_summaries(demo_engine(), "fixed:1500:40:60", (266.15, 298.15), "notes", "checked against")
     assert len(notes[266.15]) == 1 and "-7 degC" in notes[266.15][0]
     assert notes[298.15] == []
 
@@ -243,15 +250,6 @@ def test_the_viper_at_full_load_from_minus_30_degc_says_its_fuel_loop_failed(mon
     # (36 bar FMEP at the start) asks an indicated load the pumping model cannot give; from 25 degC it converges.
     # The cold run also leaves the physical bounds (which the run prints), so the strict guard of the tests is off
     monkeypatch.setenv("THERMOGRAPH_STRICT", "0")
-    from thermograph.compile import compile_graph
-    from thermograph.engine.cycles import get_cycle
     from thermograph.engine.viper import viper_engine
-    from thermograph.report.summary import engine_summary
-    from thermograph.simulate import Schedule, simulate
-    model = compile_graph(viper_engine())
-    cautions = {}
-    for T in (243.15, 298.15):
-        sched = Schedule.from_cycle(get_cycle("fixed:6000:250:20"))
-        sched.signals["T_amb"] = T
-        cautions[T] = [c for c in engine_summary(simulate(model, sched, start=T))["cautions"] if "fuel-pumping" in c]
+    cautions = _soaked_summaries(viper_engine(), "fixed:6000:250:20", (243.15, 298.15), "cautions", "fuel-pumping")
     assert len(cautions[243.15]) == 1 and cautions[298.15] == []
