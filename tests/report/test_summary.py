@@ -152,6 +152,16 @@ def test_key_nodes_follow_the_thesis_list_or_the_engine(cli_summary):
     assert key_nodes(g) == ["cold"]
 
 
+def test_multi_cylinder_key_nodes_are_an_inboard_cylinder_and_bearing():
+    # per-cylinder and per-bearing elements (Section 3.3): the middle of each family stands for the engine as the
+    # single-cylinder element does (the end ones face the engine's end walls and run cooler)
+    from thermograph.engine.viper import viper_engine
+    from thermograph.report.summary import key_nodes
+    single, multi = key_nodes(viper_engine()), key_nodes(viper_engine(cylinders="multi"))
+    assert multi == [{"bearing_film": "bearing_film_b3", "liner_mid": "liner_mid_c2", "liner_top": "liner_top_c2",
+                      "head_deck": "head_deck_c2"}.get(n, n) for n in single]
+
+
 def test_warm_up_milestones_against_the_matrix_exponential(hostile_run):
     """First crossing times of the hostile engine's two masses, by brentq on its expm solution.
 

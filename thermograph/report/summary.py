@@ -32,6 +32,8 @@ extrapolated below the temperatures the friction model was checked at; ``run`` p
 from __future__ import annotations
 
 
+import re
+
 import numpy as np
 
 from thermograph.graph.elements import FRICTION_GROUPS
@@ -57,6 +59,18 @@ def _integral(t, y) -> float:
     return float(np.trapezoid(y, t)) if len(t) > 1 else 0.0
 
 
+def _inboard(node: str, names: list[str]) -> str:
+    """For one of a family of per-cylinder or per-bearing nodes (``liner_mid_c1`` .. ``_c4``, ``bearing_film_b1``
+    .. ``_b5``: multi mode, Section 3.3) the middle one, an inboard cylinder or bearing, which stands for the
+    engine as the single-cylinder layout's element does (the end ones run cooler); any other node itself."""
+    m = re.fullmatch(r"(.+_[cb])(\d+)", node)
+    if not m:
+        return node
+    members = [(re.fullmatch(rf"{re.escape(m.group(1))}(\d+)", n), n) for n in names]
+    family = [n for _, n in sorted((int(k.group(1)), n) for k, n in members if k)]
+    return family[(len(family) - 1) // 2] if len(family) > 2 else node
+
+
 def key_nodes(graph) -> list[str]:
     """Nodes whose temperatures the reports plot first.
 
@@ -70,7 +84,7 @@ def key_nodes(graph) -> list[str]:
         return [n for n in cfg["key_nodes"] if n in graph.nodes]
     out: list[str] = []
     for hint in KEY_NAME_HINTS:
-        hit = next((n for n in names if hint in n.lower() and n not in out), None)
+        hit = next((k for k in (_inboard(n, names) for n in names if hint in n.lower()) if k not in out), None)
         if hit:
             out.append(hit)
     seen = {group_of(graph.nodes[n]) for n in out}
