@@ -31,7 +31,6 @@ extrapolated below the temperatures the friction model was checked at; ``run`` p
 
 from __future__ import annotations
 
-
 import re
 
 import numpy as np
