@@ -10,6 +10,7 @@ import tempfile
 from datetime import timedelta
 from pathlib import Path
 
+import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from openpyxl.utils.exceptions import IllegalCharacterError
@@ -39,9 +40,11 @@ def test_measurement_reader_answers_in_the_family(text, raw, data):
         p = Path(d) / "m.csv"
         p.write_bytes(data + text.encode("utf-8") if raw else text.encode("utf-8"))
         try:
-            read_measurements(p, KNOWN)
-        except ThermographError:
-            pass
+            m = read_measurements(p, KNOWN)
+        except ThermographError as exc:
+            assert exc.location or "m.csv" in str(exc), str(exc)  # the file (and line) it is about
+        else:  # what is read keeps the documented shape: strictly increasing times, one value per time
+            assert np.all(np.diff(m.time) > 0) and all(len(v) == len(m.time) for v in m.signals.values())
 
 
 # what users type into cells: numbers, formulas, names, shares, units, junk
@@ -72,6 +75,9 @@ def test_workbook_reader_answers_in_the_family(where, value):
         except (ValueError, TypeError, IllegalCharacterError):  # openpyxl refuses to store the value itself
             return
         try:
-            read_workbook(path)
-        except ThermographError:
-            pass
+            g = read_workbook(path)
+        except ThermographError as exc:
+            # a bad cell is named: the error says where (a sheet and cell, or the row's item), not only what
+            assert exc.location or "!" in str(exc), str(exc)
+        else:
+            g.validate()  # what the reader accepts is a graph the compiler may take

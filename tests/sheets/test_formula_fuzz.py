@@ -92,11 +92,13 @@ def test_token_soup(tokens):
 @FUZZ
 @given(st.lists(st.sampled_from(TOKENS), max_size=40))
 def test_free_names_token_soup(tokens):
+    text = "=" + "".join(tokens)
     try:
-        found = free_names("=" + "".join(tokens))
+        found = free_names(text)
     except ExpressionError:
         return
-    assert all(isinstance(n, str) for n in found)
+    # each name is an identifier written in the formula (as typed; functions such as SQRT are not names)
+    assert all(isinstance(n, str) and n.isidentifier() and n in text for n in found), found
 
 
 @settings(max_examples=max(EXAMPLES // 5, 10), deadline=timedelta(seconds=3),
