@@ -11,16 +11,12 @@ least 9 of 10. A confusable pair is reported as ambiguous.
 import pytest
 
 from thermograph.validate.diagnose import apply_candidate, diagnose
-from validate_cases import ANEDC, FIXED, LIBRARY_CASES, OUTSIDE_CASES, TEMPERATURES, engine, measurements, size
+from validate_cases import (ANEDC, FIXED, LIBRARY_CASES, OUTSIDE_CASES, TEMPERATURES, engine, error_fell,
+                            measurements, size)
 
 SEEDS = range(10)
 
 pytestmark = pytest.mark.slow
-
-
-def _affected(d):
-    cmp = d.comparison
-    return [s for s in cmp.signals if cmp.overall[s]["rmse"] > 1.5 * cmp.noise[s]]
 
 
 @pytest.mark.parametrize("key, values, signals, cycle",
@@ -34,9 +30,7 @@ def test_library_effect_ranked_first(key, values, signals, cycle):
         if d.significant and d.order[0] == key:
             first += 1
             a = apply_candidate(d, 1)
-            affected = _affected(d)  # all([]) is True: a seed with no signal above the noise has not "fallen"
-            if affected and all(a.after[s]["overall"]["rmse"] <= 1.5 * d.comparison.noise[s] for s in affected):
-                fallen += 1
+            fallen += error_fell(d, a)
     assert first >= 9, f"{key} on {cycle}: ranked first in {first} of 10"
     assert fallen >= first - 1, f"{key} on {cycle}: error within 1.5x noise after --apply in {fallen} of {first}"
 

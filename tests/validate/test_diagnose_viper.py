@@ -16,6 +16,7 @@ import pytest
 from thermograph.sheets.workbook import read_workbook
 from thermograph.validate.diagnose import apply_candidate, diagnose
 from thermograph.validate.synthetic import Case, effect_size, synthesize, truth_run
+from validate_cases import error_fell
 
 pytestmark = pytest.mark.slow
 
@@ -63,11 +64,6 @@ def meas(hidden, values, signals, cycle, seed):
     return synthesize(engine(), Case(hidden, values, cycle, signals, seed), truth(hidden, _k(values), cycle))
 
 
-def _affected(d):
-    c = d.comparison
-    return [s for s in c.signals if c.overall[s]["rmse"] > 1.5 * c.noise[s]]
-
-
 @pytest.mark.parametrize("key, values, signals, cycle", [(k, v, s, c) for k, v, s, cs in CASES for c in cs],
                          ids=[f"{k}-{c.split(':')[0]}" for k, v, s, cs in CASES for c in cs])
 def test_viper_library_effect_ranked_first(key, values, signals, cycle):
@@ -78,9 +74,7 @@ def test_viper_library_effect_ranked_first(key, values, signals, cycle):
         if d.significant and d.order[0] == key:
             first += 1
             a = apply_candidate(d, 1)
-            affected = _affected(d)  # all([]) is True: a seed with no signal above the noise has not "fallen"
-            fallen += bool(affected) and all(a.after[s]["overall"]["rmse"] <= 1.5 * d.comparison.noise[s]
-                                             for s in affected)
+            fallen += error_fell(d, a)
     n = len(SEEDS)
     assert first >= 0.9 * n, f"{key} on {cycle}: ranked first in {first} of {n}"
     assert fallen >= first - 1, f"{key} on {cycle}: within 1.5x noise after --apply in {fallen} of {first}"

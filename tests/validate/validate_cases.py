@@ -54,3 +54,26 @@ def measurements(hidden, values, signals, cycle, seed):
 
 def size(hidden, values, signals, cycle):
     return effect_size(truth(hidden, _key(values), cycle)[0], truth(None, None, cycle)[0], signals)
+
+
+def error_fell(d, applied, within: float = 1.5) -> bool:
+    """Whether applying the top candidate of diagnosis ``d`` brought the error down to the noise.
+
+    The misfits are every (signal, scope) whose RMSE is above ``within`` x the signal's noise floor, the scope
+    being the whole run or one warm-up stage (cold, warming, warm: a cold-start effect lives in the first
+    minutes, where the whole run's RMSE dilutes it); all of them must be within it after the candidate is
+    applied. When no scope is above it (the diagnosis found the effect by its fitted likelihood), the summed
+    squared error over the noise must have fallen, so the check is never passed by an empty list."""
+    noise = d.comparison.noise
+    before = {s: {"overall": d.comparison.overall[s], **d.comparison.by_stage[s]} for s in d.comparison.signals}
+    after = {s: {"overall": applied.after[s]["overall"], **applied.after[s]["stages"]} for s in before}
+
+    def over(table, s):
+        return table["rmse"] is not None and table["rmse"] == table["rmse"] and table["rmse"] > within * noise[s]
+    misfits = [(s, k) for s, scopes in before.items() for k, t in scopes.items() if t.get("n") and over(t, s)]
+    if misfits:
+        return not any(over(after[s][k], s) for s, k in misfits)
+
+    def chi2(tables):
+        return sum((t["overall"]["rmse"] / noise[s]) ** 2 for s, t in tables.items())
+    return chi2(after) < chi2(before)
