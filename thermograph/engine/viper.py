@@ -230,8 +230,11 @@ def add_local_friction(g: EngineGraph, L, valvetrain_oil_node: str, big_end_node
     def per_cylinder(name, group, fmep, at, heat, regime):
         """One row, or one per cylinder with 1/NUM_CYL of the FMEP each, at the cylinder's own temperature."""
         share = 1 if len(cylinders) == 1 else 1 / nc
-        return [(name + sfx, group, fmep * share * visc, vnode, heat(sfx), regime)
-                for sfx, (visc, vnode) in ((sfx, at(sfx)) for sfx in cylinders)]
+        rows = []
+        for sfx in cylinders:
+            visc, vnode = at(sfx)
+            rows.append((name + sfx, group, fmep * share * visc, vnode, heat(sfx), regime))
+        return rows
 
     def at_liner(sfx):
         return visc_factor(T(f"liner_mid{sfx}"), sp.Rational(1, 2)), f"liner_mid{sfx}"

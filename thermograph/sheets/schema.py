@@ -247,7 +247,6 @@ VEHICLE_KEYS = {
 }
 
 
-
 def _constant_formula(value):
     """A formula of numbers alone (``=0.29``, ``=1810*0.98``) as a float; the value itself otherwise. Operating
     values are not parameters, so a formula there may not name one."""
@@ -270,8 +269,9 @@ def vehicle_value(key: str, value):
     ratios); ValueError saying what was expected if it is not one."""
     field, unit, what, lo, hi = VEHICLE_KEYS[key]
     if value is None or (isinstance(value, str) and not value.strip()):
-        raise ValueError(f"the cell is empty: expected {'the vehicle' + chr(39) + 's ' if lo is not None else ''}"
-                         f"{what}{f' [{unit}]' if unit else ''}; delete the row to keep the default car's value")
+        subject = "the vehicle's " if lo is not None else ""
+        raise ValueError(f"the cell is empty: expected {subject}{what}{f' [{unit}]' if unit else ''}; delete the "
+                         "row to keep the default car's value")
     if lo is None:
         return str(value).strip()
     unit_text = f" {unit}" if unit else ""

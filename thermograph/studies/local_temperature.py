@@ -37,11 +37,11 @@ def study(ctx) -> StudyResult:
     clock = Timer()
     g = ctx.graph
     if not local_friction(g):
-        raise NotApplicable(f"study {NAME} raises the viscosity temperature of the piston terms at the mid-stroke liner "
-                         "and of the bearing terms at the bearing film, the local-temperature friction model's "
-                         "(thesis Chapter 4); this engine has no friction row at a liner and a film (its terms take "
-                         f"the viscosity of {bulk_oil_node(g)}, the bulk-oil model), so there are not two places "
-                         "to warm", location=f"engine {g.name}")
+        raise NotApplicable(f"study {NAME} raises the viscosity temperature of the piston terms at the mid-stroke "
+                            "liner and of the bearing terms at the bearing film, the local-temperature friction "
+                            "model's (thesis Chapter 4); this engine has no friction row at a liner and a film (its "
+                            f"terms take the viscosity of {bulk_oil_node(g)}, the bulk-oil model), so there are not "
+                            "two places to warm", location=f"engine {g.name}")
     cycle = f"fixed:{SPEED_RPM:g}:{TORQUE_NM:g}:{SECONDS:g}"
     se = ctx.study_engine()
     k_liner, k_bear = se.knob("dT_viscosity_liner"), se.knob("dT_viscosity_bearings")

@@ -195,8 +195,8 @@ def _node_temperatures(g, expr) -> set[sp.Symbol]:
 
 
 def temperature_nodes(g, terms) -> list[str]:
-    """The nodes whose temperatures the FMEP of ``terms`` reads (their viscosity temperatures: one liner, or in
-    multi mode every cylinder's, averaged), sorted."""
+    """The nodes whose temperatures the FMEP of ``terms`` reads, directly or through signals (their viscosity
+    temperatures: each term's liner, film or head metal, every film of the big ends' mean), sorted."""
     return sorted({t[2:] for n in terms for t in temperatures_read(g, sp.sympify(g.frictions[n].fmep))})
 
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from thermograph.physics.friction.constants import REVISED
 
+
 def crankshaft_seal_fmep(D_b, B, S, n_c, C_cs=REVISED["C_cs"]):
     """Crankshaft front and rear seal friction (boundary lubrication).
 

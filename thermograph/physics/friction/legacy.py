@@ -19,6 +19,7 @@ from thermograph.physics.friction.valvetrain import (cam_bearing_fmep, camshaft_
                                                      roller_follower_fmep)
 from thermograph.physics.friction.viscosity import cold_start_factor, viscosity_ratio_factor
 
+
 def legacy_fmep_breakdown(N, geometry: PNHGeometry, T_oil, p_i, p_a, t=None, T_oil_start=None,
                           constants: dict = ORIGINAL, follower: str = "flat", n=0.24, T_0=T_REF,
                           W1=_oil.SAE_5W30_WALTHER.W1, W2=_oil.SAE_5W30_WALTHER.W2):

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from thermograph.physics import _math as m
 
+
 def pump_fmep(N, alpha, beta, gamma, factor=1.0):
     """Crankshaft load of driving an ancillary pump.
 
@@ -31,7 +32,8 @@ def pump_fmep(N, alpha, beta, gamma, factor=1.0):
     Notes
     -----
     Thesis Eq. 4.10, ``alpha + (beta N + gamma N^2)(mu/mu_0)^n``, form of Shayler and
-    Leong [26]; coefficients in Table 4.1 (pump table, :data:`PUMPS`).
+    Leong [26]; coefficients in Table 4.1 (pump table,
+    :data:`~thermograph.physics.friction.constants.PUMPS`).
     """
     return alpha + (beta * N + gamma * N ** 2) * factor
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from thermograph.physics.friction.constants import REVISED, _piston_speed
 
+
 def piston_skirt_fmep(N, B, S, C_ps=REVISED["C_ps"]):
     """Piston skirt friction at the reference viscosity (hydrodynamic).
 

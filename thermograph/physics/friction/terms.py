@@ -21,6 +21,7 @@ from thermograph.physics.friction.valvetrain import (cam_bearing_fmep, camshaft_
                                                      roller_follower_fmep)
 from thermograph.physics.friction.viscosity import vogel_viscosity_factor
 
+
 @dataclass(frozen=True)
 class PNHGeometry:
     """Engine geometry for the PNH terms, SI units.

@@ -10,6 +10,7 @@ from __future__ import annotations
 from thermograph.physics import _math as m
 from thermograph.physics.friction.constants import _MM, PNH_1989, REVISED
 
+
 def camshaft_seal_fmep(C_vs=REVISED["C_vs"]):
     """Camshaft seal friction, the constant of Eq. 4.9.
 

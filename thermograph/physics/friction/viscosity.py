@@ -8,6 +8,7 @@ from thermograph.physics import _math as m
 from thermograph.physics import oil as _oil
 from thermograph.physics.friction.constants import T_REF
 
+
 def viscosity_ratio_factor(mu, mu_0, n):
     """Viscosity correction factor of a friction term.
 
