@@ -164,7 +164,6 @@ def test_scipys_steppers_see_a_heater_that_switches_on_after_a_standstill(method
     assert T[600] - T_AMB == pytest.approx(want, abs=0.05)
 
 
-
 @pytest.mark.parametrize("undefined", ["nan", "complex"])
 def test_a_stage_outside_the_range_rejects_the_step_and_the_run_goes_on(monkeypatch, undefined):
     # a trial stage of a long step may leave the physical range, where a correlation is undefined: NaN in NumPy,
