@@ -14,7 +14,7 @@ import pytest
 from corpus_builders import assert_user_error, cell, run_cli, workbook
 from thermograph.errors import WorkbookError
 from thermograph.sheets import workbook as wbmod
-from thermograph.sheets.formula import MAX_LENGTH
+from thermograph.sheets.formula_syntax import MAX_LENGTH
 from thermograph.sheets.workbook import read_workbook
 
 

@@ -24,7 +24,8 @@ import sympy as sp
 from thermograph.errors import ExpressionError
 from thermograph.sheets import (MAX_LENGTH, MAX_NESTING, MAX_TOKENS, REGISTRY, NameTable,
                                 free_names, parse_formula, to_excel)
-from thermograph.sheets.formula import MAX_DEPTH, MAX_SYMBOLIC_MINMAX_ARGS
+from thermograph.sheets.formula import MAX_SYMBOLIC_MINMAX_ARGS
+from thermograph.sheets.formula_syntax import MAX_DEPTH
 
 # real symbols, as the workbook reader should make them (see the module docstring)
 BORE, STROKE, X, Y = sp.symbols("BORE STROKE x y", real=True)
@@ -390,7 +391,7 @@ _FORBIDDEN_CALLS = {"eval", "exec", "compile", "sympify", "parse_expr", "__impor
 
 def _forbidden_calls(source: str) -> list:
     """Calls by name or attribute (sp.sympify, builtins.eval, sympy_parser.parse_expr ...) that evaluate text;
-    re.compile builds a regular expression, not code."""
+    re.compile builds a regular expression, not code, and sympify(x, strict=True) refuses text (SympifyError)."""
     import ast
     found = []
     for node in ast.walk(ast.parse(source)):
@@ -399,20 +400,33 @@ def _forbidden_calls(source: str) -> list:
         f = node.func
         name = f.id if isinstance(f, ast.Name) else f.attr if isinstance(f, ast.Attribute) else None
         owner = f.value.id if isinstance(f, ast.Attribute) and isinstance(f.value, ast.Name) else None
-        if name in _FORBIDDEN_CALLS and not (name == "compile" and owner == "re"):
+        strict = any(k.arg == "strict" and isinstance(k.value, ast.Constant) and k.value.value is True
+                     for k in node.keywords)
+        if name in _FORBIDDEN_CALLS and not (name == "compile" and owner == "re") \
+                and not (name == "sympify" and strict):
             found.append((node.lineno, ast.unparse(node)[:60]))
     return found
 
 
 def test_the_parser_source_has_no_eval_exec_or_sympify():
+    import importlib
     import inspect
+    import pkgutil
 
-    from thermograph.sheets import excel_print, formula, functions
-    for module in (formula, functions, excel_print):
+    import thermograph.sheets as sheets
+    # every module of the sheets layer, which reads the workbooks' text (the parser is formula_syntax and formula)
+    names = sorted(m.name for m in pkgutil.iter_modules(sheets.__path__))
+    assert {"formula", "formula_syntax", "functions", "excel_print", "workbook"} <= set(names)
+    for name in names:
+        module = importlib.import_module(f"thermograph.sheets.{name}")
         assert not _forbidden_calls(inspect.getsource(module)), module.__name__
     # what the check sees: bare and attribute calls, not a regular expression's compile
     assert [n for n, _ in _forbidden_calls("a = sp.sympify(t)\nb = builtins.eval(t)\nc = eval(t)\n"
-                                             "d = re.compile(t)\ne = compile(t, 'f', 'exec')")] == [1, 2, 3, 5]
+                                             "d = re.compile(t)\ne = compile(t, 'f', 'exec')\n"
+                                             "f = sp.sympify(t, strict=True)\ng = sp.sympify(t, strict=s)")] \
+        == [1, 2, 3, 5, 7]
+    with pytest.raises(sp.SympifyError):  # why strict=True passes the check
+        sp.sympify("1+1", strict=True)
 
 
 def test_sympify_and_eval_are_never_reached(monkeypatch):

@@ -1,8 +1,8 @@
 """Excel workbooks <-> engine graphs: safe formulas, callable functions, sheet!cell errors."""
 
 from thermograph.sheets.excel_print import to_excel
-from thermograph.sheets.formula import (MAX_DEPTH, MAX_LENGTH, MAX_NESTING, MAX_TOKENS,
-                                        NameTable, free_names, name_problem, parse_formula)
+from thermograph.sheets.formula import NameTable, free_names, name_problem, parse_formula
+from thermograph.sheets.formula_syntax import MAX_DEPTH, MAX_LENGTH, MAX_NESTING, MAX_TOKENS
 from thermograph.sheets.functions import (EXCEL_FUNCTIONS, REGISTRY, FormulaFunction,
                                           FunctionRegistry, register_correlations)
 from thermograph.sheets.schema import SHEETS

@@ -23,7 +23,8 @@ from thermograph.errors import ExpressionError, GraphError, WorkbookError
 from thermograph.graph import EngineGraph
 from thermograph.graph.model import FRICTION_TOTAL, STANDARD_INPUTS, valid_name
 from thermograph.sheets import schema
-from thermograph.sheets.formula import NOT_SI, NameTable, name_problem, parse_formula
+from thermograph.sheets.formula import NameTable, name_problem, parse_formula
+from thermograph.sheets.formula_syntax import NOT_SI
 from thermograph.sheets.functions import REGISTRY
 from thermograph.sheets.schema import EXCEL_RESERVED as _EXCEL_RESERVED
 from thermograph.sheets.schema import MAX_ROWS
@@ -281,9 +282,9 @@ class _Reader:
         return e
 
     def _value(self, e) -> float | None:
-        """The number of an expression over numbers and parameters, or None."""
+        """The number of a parsed expression (sympy, never text) over numbers and parameters, or None."""
         try:
-            val = sp.sympify(e).xreplace(self.param_symbols_values)
+            val = e.xreplace(self.param_symbols_values)
             return float(val) if val.is_Number else None
         except (TypeError, ValueError):
             return None

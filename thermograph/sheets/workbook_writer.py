@@ -25,7 +25,7 @@ def _cell_value(e, formula_ok: bool):
     """What the writer puts in a cell for expression ``e``: a number, a formula or formula text."""
     if e is None:
         return None
-    e = sp.sympify(e)
+    e = sp.sympify(e, strict=True)  # graph values are numbers or sympy; text is refused, never parsed
     if e.is_Integer and abs(int(e)) < 2**53:
         return int(e)
     if e.is_Number and e.is_real:
@@ -39,7 +39,7 @@ def _share_text(shares) -> str:
     items = list(shares.items())
     if len(items) == 1 and items[0][1] == 1:
         return items[0][0]
-    return "; ".join(f"{k}: {to_excel(sp.sympify(v), functions=REGISTRY)[1:]}" for k, v in items)
+    return "; ".join(f"{k}: {to_excel(sp.sympify(v, strict=True), functions=REGISTRY)[1:]}" for k, v in items)
 
 
 def _put(ws, r, c, value, parameter_names=frozenset()):
