@@ -12,7 +12,8 @@ Column kinds
 ``number``   a plain number cell (``"0.05 m"`` is an error: units live in the header).
 ``formula``  a number, an Excel formula ``=PI()*BORE^2/4`` or a bare expression
              ``0.3*N``, parsed safely (never eval'ed) into sympy; names are
-             parameters, inputs (N, torque, T_amb, t and those of Inputs),
+             parameters, inputs (N, torque, T_amb, those of Inputs and the time
+             ``t`` [s], whose switches ``IF(t<300, ...)`` the run stops at),
              node temperatures ``T_<node>``, switches, signals, ``FMEP_total``
              (the sum of every Friction row's FMEP in kPa, rebuilt at each
              compile: a fuel model that reads it follows added friction rows)
@@ -176,7 +177,8 @@ SHEETS: tuple[Sheet, ...] = (
     ), doc="mass flows carrying enthalpy mdot cp T_from"),
     Sheet("Sources", (
         C("name", "name", True, doc="source name"),
-        C("power", "formula", True, unit="W", doc="heat released"),
+        C("power", "formula", True, unit="W", doc="heat released; may read the time t [s]: IF(t<300,1000,0) is "
+                                                   "1 kW for the first 300 s (the run stops at the switch)"),
         C("to", "shares", True, doc="node, or node: fraction; node: fraction (summing to 1)"),
         C("group", "text", doc="label for audits (gas, ...)"),
         C("description", "text", doc="what the source is"),

@@ -35,6 +35,7 @@ from thermograph.simulate.inputs import Schedule
 from thermograph.simulate.results import SolverStats
 from thermograph.simulate.rosenbrock import GAMMA
 from thermograph.simulate.run import integral_atol, simulate
+from thermograph.simulate.time_switches import SegmentClock, time_switches
 
 KELVIN = 273.15
 #: Relative finite-difference step of the batched Jacobian (same as the model's own).
@@ -292,7 +293,7 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
 
     def fun(t, z):
         u = inputs(t)
-        d = model.rhs(t, z.reshape(n + q, B), u, s0, P, K)[: n + q]
+        d = model.rhs(clock(t), z.reshape(n + q, B), u, s0, P, K)[: n + q]
         if not np.all(np.isfinite(d)):  # at a trial stage the stepper retries shorter; else it ends the run
             bad = np.flatnonzero(~np.all(np.isfinite(d), axis=0))
             raise _NonFinite(f"non-finite temperature derivatives in variant(s) {bad[:10].tolist()} "
@@ -307,7 +308,7 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
         Xp = np.repeat(X[:, :, None], n_col + 1, axis=2)
         Xp[np.arange(n), :, colour] += h
         # states (n, B, colours + 1) against parameters (n_p, B, 1): the generated code broadcasts
-        F = model.rhs(t, Xp, u, s0, P[:, :, None], K_arr[:, :, None])
+        F = model.rhs(clock(t), Xp, u, s0, P[:, :, None], K_arr[:, :, None])
         # only the structural non-zeros: (nnz, B)
         vals = (F[r_all, :, colour[c_all]] - F[r_all, :, n_col]) / h[c_all]
         Jxx = np.zeros((B, n, n))
@@ -318,7 +319,10 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
     t_out = t_out[t_out <= t_end]
     if t_out[-1] < t_end:
         t_out = np.append(t_out, t_end)
-    stops = np.concatenate([[0.0], schedule.breakpoints(names, 0.0, t_end), [t_end]])
+    # every variant's formula switches on t too (a sweep of a switch-off time moves it)
+    switches = time_switches(model.graph, model.parameter_names, P, 0.0, t_end)
+    stops = np.unique(np.concatenate([[0.0], schedule.breakpoints(names, 0.0, t_end), switches, [t_end]]))
+    clock = SegmentClock(active=len(switches) > 0)  # read by fun and jac, which run only after this line
     Zout = np.empty((len(z0), len(t_out)))  # filled in place: for 1000 VIPER variants this is 1.3 GB
     Zout[:, 0] = z0
     k_out = [1]
@@ -330,6 +334,7 @@ def simulate_batch(model, values, schedule: Schedule | None = None, t_end: float
     t0, z, wstate = 0.0, z0, {}
     for t1 in stops[1:]:
         track.segment_end = float(t1)
+        clock.segment(t0, t1)
         want = t_out[(t_out > t0) & (t_out <= t1)]
         try:
             rosenbrock.integrate(fun, jac, t0, float(t1), z, algebra, rtol, atol_vec, np.inf, want, [],

@@ -28,6 +28,7 @@ from thermograph.simulate.audit import make_audit
 from thermograph.simulate.guard import enforce
 from thermograph.simulate.inputs import Schedule
 from thermograph.simulate.results import Result, SolverStats
+from thermograph.simulate.time_switches import SegmentClock, time_switches
 
 KELVIN = 273.15
 
@@ -125,7 +126,10 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
         if t_eval[-1] < t_end:
             t_eval = np.append(t_eval, t_end)
     t_eval = np.asarray(t_eval, dtype=float)
-    stops = np.concatenate([[0.0], schedule.breakpoints(model.inputs, 0.0, t_end), [t_end]])
+    # segments end at the inputs' jumps and where a formula switches on t (IF(t<300, ...))
+    switches = time_switches(model.graph, model.parameter_names, model.p, 0.0, t_end)
+    stops = np.unique(np.concatenate([[0.0], schedule.breakpoints(model.inputs, 0.0, t_end), switches, [t_end]]))
+    clock = SegmentClock(active=len(switches) > 0)
 
     names, nominal = model.inputs, model.input_nominal
     track = schedule.track(names, nominal, 0.0, t_end)
@@ -144,7 +148,7 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
             if now - tick["wall"] > 0.1:
                 tick["wall"] = now
                 progress(t, t_end)
-        dz = model.rhs(t, z, inputs(t), s_cur)
+        dz = model.rhs(clock(t), z, inputs(t), s_cur)
         if dz.dtype.kind == "c":  # a fractional power of a negative Python float at a state outside the range
             dz = np.where(dz.imag == 0, dz.real, np.nan)
         # one sum is finite only if every derivative is (or they overflow together): the full test only then
@@ -157,7 +161,7 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
         return dz
 
     def jac(t, z):
-        return model.jacobian(t, z, inputs(t), s_cur)
+        return model.jacobian(clock(t), z, inputs(t), s_cur)
 
     def make_event(k, spec):
         def ev(t, z):
@@ -189,6 +193,7 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
         while t0 < t_end:
             t1 = float(stops[stops > t0][0])
             track.segment_end = t1
+            clock.segment(t0, t1)
             watched = [e for e in model.events if _could_fire(e, s_cur, model)]
             evs = [make_event(model.events.index(e), e) for e in watched]
             seg_eval = np.append(t_eval[(t_eval > t0) & (t_eval < t1)], t1)
