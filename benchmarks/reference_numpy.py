@@ -102,13 +102,13 @@ EXPECTED = {
     "flow:to_valvetrain": "bd5db49411", "flow:head_drain": "4d5440e36b",
     "source:gas_cylinder": "1fed2aea8c", "source:gas_exhaust_port": "02e820610c",
     "source:oil_heater": "9173942e27", "friction:crank_seals": "6acd97f841",
-    "friction:main_bearings": "433a23dfd3", "friction:turbulent_dissipation": "093dcd3462",
-    "friction:piston_skirt": "44a0ddf61d", "friction:piston_rings": "8e44241952",
-    "friction:big_ends": "f74ab22c59", "friction:cam_seals": "448db0d0ad",
-    "friction:cam_bearings": "eb44ff8ed4", "friction:flat_follower": "62f0456a0a",
-    "friction:oscillating_hydrodynamic": "46804b28eb", "friction:oscillating_mixed": "ca70ab5061",
-    "friction:coolant_pump": "5f666fbf2e", "friction:oil_pump": "8745ec2c39",
-    "friction:fuel_pump": "8829b72d89", "link:oil_cooler": "e2ceb8979f",
+    "friction:main_bearings": "4bf9c67e02", "friction:turbulent_dissipation": "093dcd3462",
+    "friction:piston_skirt": "9644c4e9fc", "friction:piston_rings": "83322e49cb",
+    "friction:big_ends": "a8ba307186", "friction:cam_seals": "448db0d0ad",
+    "friction:cam_bearings": "fe921af129", "friction:flat_follower": "62f0456a0a",
+    "friction:oscillating_hydrodynamic": "d076902996", "friction:oscillating_mixed": "ca70ab5061",
+    "friction:coolant_pump": "5f666fbf2e", "friction:oil_pump": "e7bfc3ff1a",
+    "friction:fuel_pump": "d54103b312", "link:oil_cooler": "e2ceb8979f",
     "link:jet_cooling_piston_crown": "283e201532", "link:jacket_liner_top": "617b2b2d82",
     "link:jacket_liner_mid": "7bc38f4727", "link:jacket_liner_bottom": "1f9f2290b7",
     "link:jacket_jacket_wall": "fd97805dcd", "link:jacket_block_deck": "1a5e98ca43",
@@ -273,8 +273,9 @@ class Reference:
         links = g.links
         # --- oil (Table 4.4 Vogel constants of the workbook) and the oil circuit
         A_v, B_v, C_v = p["oil_A"], p["oil_B"], p["oil_C"]
-        T0_f = p["T_ref_friction"]
-        inv0 = 1.0 / (T0_f - C_v)
+        # the friction factors (mu/mu_ref)^n = exp(n B (1/(T - C) - inv0)): the workbook's oil against the calibration
+        # oil at 90 degC (mu_ref_friction); with the calibration oil in the workbook inv0 = 1/(T_ref - C)
+        inv0 = math.log(p["mu_ref_friction"] / A_v) / B_v
         cp_o, rho_o, k_o = p["cp_oil"], p["rho_oil"], p["k_oil"]
         m_min = p["m_oil_min"]
         P_rel, N_rel, P_amb = p["P_gallery_relief"], p["N_relief"], p["P_amb"]
@@ -415,7 +416,7 @@ class Reference:
             else:  # engine stopped: no pressure, no jet flow (C_d -> 0 as Re_h -> 0)
                 m_jt = m_min
             m_pump = m_be + m_hd + m_jt + m_mb
-            # friction (Eq. 4.5-4.10): viscosity factors exp(n B (1/(T-C) - 1/(T0-C))) at the local temperatures
+            # friction (Eq. 4.5-4.10): viscosity factors exp(n B (1/(T-C) - inv0)) at the local temperatures
             Pfac = 1000.0 * Vd * N / 120.0              # W per kPa of FMEP
             bn = 1.0 + N0 / Nf
             vf_lm = exp(0.5 * B_v * (1.0 / (T[i_lm] - C_v) - inv0))

@@ -122,6 +122,16 @@ def add_oil(g: EngineGraph, oil=oil_props.FORD_913C, T_props: float = 353.15) ->
     P("oil_C", oil.C, "K", f"Vogel C of {oil.name} (Table 4.4 gives degC)", "thesis Table 4.4")
     P("T_ref_friction", oil_props.T_REF_FULLY_WARM, "K", "fully warm reference of the viscosity ratios (90 degC)",
       "thesis Section 3.9")
+    # The friction constants hold the absolute viscosity of the oil they were fitted with (Section 4.5), so the
+    # ratios are taken against that oil at 90 degC: another oil in the Oil rows changes the friction level too.
+    cal = oil_props.FORD_913C
+    why = "the oil the friction constants are calibrated with: the VIPER's factory fill (thesis Sections 4.5, 4.9)"
+    P("cal_oil_A", cal.A, "Pa s", f"Vogel A of {cal.name}, {why}", "thesis Table 4.4")
+    P("cal_oil_B", cal.B, "K", f"Vogel B of {cal.name}, {why}", "thesis Table 4.4")
+    P("cal_oil_C", cal.C, "K", f"Vogel C of {cal.name} (Table 4.4 gives degC), {why}", "thesis Table 4.4")
+    P("mu_ref_friction", S("cal_oil_A") * sp.exp(S("cal_oil_B") / (S("T_ref_friction") - S("cal_oil_C"))), "Pa s",
+      "viscosity of the calibration oil at the fully warm reference (Vogel, Eq. 4.12): the friction terms scale "
+      "with (mu/mu_ref_friction)^n of the workbook's oil", "thesis Eq. 4.1, 4.12")
     P("rho_oil", float(oil_props.density(T_props)), "kg/m^3", "oil density at 80 degC", "ASTM D1250 correction")
     P("cp_oil", float(oil_props.specific_heat(T_props)), "J/(kg K)", "oil specific heat at 80 degC", "Cragoe 1929")
     P("k_oil", float(oil_props.conductivity(T_props)), "W/(m K)", "oil conductivity at 80 degC", "Cragoe 1929")
@@ -133,8 +143,13 @@ def mu_oil(Tk) -> sp.Expr:
 
 
 def visc_factor(Tk, n) -> sp.Expr:
-    """``(mu(T)/mu(T_ref))^n`` of the workbook's oil (Eq. 4.5, 4.7, 4.9)."""
-    return call("vogel_viscosity_factor", Tk, n, S("T_ref_friction"), S("oil_B"), S("oil_C"))
+    """``(mu(T)/mu_ref)^n`` (Eq. 4.1 in 4.5, 4.7, 4.9, 4.10): the workbook's oil at ``Tk`` against the calibration
+    oil at the fully warm reference (``mu_ref_friction``).
+
+    With the calibration oil in the Oil rows (the shipped engines) this is the thesis's ratio of one oil,
+    ``exp(n B (1/(T - C) - 1/(T_ref - C)))``; a thinner oil gives lower friction at every temperature, as the
+    thesis expects of low-viscosity oils (Section 4.9), instead of only another temperature dependence."""
+    return call("viscosity_ratio_factor", mu_oil(Tk), S("mu_ref_friction"), n)
 
 
 # ---------------------------------------------------------------------------------------------------- friction
