@@ -67,3 +67,39 @@ def test_step_inputs_restart_the_integrator():
     assert r.T[0, i200] == pytest.approx(T200, rel=1e-9)
     assert r.T[0, -1] == pytest.approx(293.15 + (T200 - 293.15) * np.exp(-100.0 / tau), rel=1e-9)
     assert r.stats.segments == 3
+
+
+def test_a_friction_row_that_turns_nan_is_named_not_the_film_it_spreads_to(tmp_path):
+    # A Friction row =0.5*SQRT(400-T_sump) is finite at the reader's check points (263-375 K) and NaN once the
+    # sump passes 400 K. Its NaN feeds FMEP_total, the fuel and the gas-side heat, and so the bearing film, whose
+    # Newton solve failed first: the error had blamed the film. Now the row itself is named, with its cell.
+    from pathlib import Path
+
+    import openpyxl
+
+    from thermograph.sheets.workbook import read_workbook
+    wb = openpyxl.load_workbook(Path(__file__).resolve().parents[2] / "engines" / "viper.xlsx")
+    ws = wb["Friction"]
+    header = [str(c.value).split(" ")[0] for c in ws[1]]
+    row = ws.max_row + 1
+    for key, value in {"name": "bs", "group": "crankshaft", "fmep": "=0.5*SQRT(400-T_sump)",
+                       "heat_to": "sump"}.items():
+        ws.cell(row, header.index(key) + 1, value)
+    # a 2 kW sump heater so that the sump passes 400 K within a short run
+    ws = wb["Sources"]
+    header = [str(c.value).split(" ")[0] for c in ws[1]]
+    for key, value in {"name": "heater", "power": "=4000", "to": "sump"}.items():
+        ws.cell(ws.max_row + 1 if key == "name" else ws.max_row, header.index(key) + 1, value)
+    path = tmp_path / "nan_row.xlsx"
+    wb.save(path)
+    m = compile_graph(read_workbook(path))
+    u = {"N": 2000.0, "torque": 30.0, "T_amb": 298.15}
+    with pytest.raises(SimulationError) as info:
+        simulate(m, Schedule({k: v for k, v in u.items() if k in m.inputs}), 1200.0, start=298.15)
+    text = info.value.message
+    culprits = text.split("not finite there: ", 1)[1]
+    assert culprits.startswith(f"FMEP:bs (Friction!A{row})"), text
+    assert "bearing_film has no solution" not in text
+    partial = info.value.partial
+    sump = partial.T[m.states.index("sump")]
+    assert 395.0 < sump[-1] <= 400.0 + 1e-6  # it ran up to the edge of the row's domain

@@ -344,6 +344,14 @@ class CompiledModel:
         vals = self._mod.observe(t, x, y, p, u, s)
         return {name: vals[i] for name, i in self._obs_index.items()}
 
+    def observe_with(self, t, x, y, u, s, p=None) -> dict[str, np.ndarray]:
+        """The observables at states ``x`` with the stream and film values ``y`` given, not solved for.
+
+        Where a film's balance has no solution, the terms around it can still be evaluated with the films held at
+        the values of a good state, which names a term that is not finite there."""
+        vals = self._mod.observe(t, x, y, self.p if p is None else p, u, s)
+        return {name: vals[i] for name, i in self._obs_index.items()}
+
     def event_values(self, t, x, u, s, p=None):
         p = self.p if p is None else p
         y = self.algebraic(t, x, u, s, p)

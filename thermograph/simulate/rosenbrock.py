@@ -97,6 +97,17 @@ class Stalled(Exception):
         self.t, self.message = t, message
 
 
+def _finite(J):
+    """The Jacobian with entries that are not finite set to 0.
+
+    At a state on the edge of a formula's domain (SQRT(400 - T_sump) near 400 K) a derivative can be infinite
+    while the right-hand side is finite; kept, it would make every stage NaN. A W-method keeps its order with
+    any matrix in place of the Jacobian, so the entry is dropped and the error control does the rest."""
+    if np.all(np.isfinite(J)):
+        return J
+    return np.where(np.isfinite(J), J, 0.0)
+
+
 class Dense:
     """Linear algebra of one system: ``J`` as its first ``n`` columns, ``W = I - gamma h Jxx`` inverted.
 
@@ -109,7 +120,7 @@ class Dense:
         self.n, self.integral_factor = n, integral_factor
 
     def jacobian(self, jac, t, z):
-        return jac(t, z)[:, : self.n]
+        return _finite(jac(t, z)[:, : self.n])
 
     def temperatures(self, nz):
         """Mask of the temperature components of a state vector."""
@@ -168,6 +179,7 @@ class Sparse(Dense):
         from scipy import sparse as sps
         J = jac(t, z)
         J = sps.csr_matrix(J)[:, : self.n]
+        J.data = _finite(J.data)
         return J[: self.n].tocsc(), J[self.n:].tocsr()
 
     def factor(self, J, gh):

@@ -38,6 +38,13 @@ class _Fault(rosenbrock.NonFinite):
         self.t, self.bad, self.integrals, self.z, self.u = t, bad, list(integrals), z, u
 
 
+class _FilmFault(rosenbrock.NonFinite):
+    """A film's balance without a solution at a state: rejects a trial step as a non-finite stage does."""
+
+    def __init__(self, error, t, z, u):
+        self.error, self.t, self.z, self.u = error, t, z, u
+
+
 class _Stalled(Exception):
     """The solver gave up (step size too small: a diverging or very stiff model)."""
 
@@ -148,7 +155,10 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
             if now - tick["wall"] > 0.1:
                 tick["wall"] = now
                 progress(t, t_end)
-        dz = model.rhs(clock(t), z, inputs(t), s_cur)
+        try:
+            dz = model.rhs(clock(t), z, inputs(t), s_cur)
+        except SimulationError as exc:  # a film's balance without a solution: at a trial stage, a step too long
+            raise _FilmFault(exc, t, z.copy(), inputs(t)) from None
         if dz.dtype.kind == "c":  # a fractional power of a negative Python float at a state outside the range
             dz = np.where(dz.imag == 0, dz.real, np.nan)
         # one sum is finite only if every derivative is (or they overflow together): the full test only then
@@ -221,8 +231,11 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
         partial = _assemble(model, schedule, ts, zs, ss, events_log, stats, wall0, x0, z0) if ts else None
         if f.bad:
             last = ", ".join(f"{n} {_degC(last_good['x'][model.states.index(n)])} degC" for n in f.bad)
+            # the terms that fail at the state itself first: with the streams, films and signals held, a NaN
+            # does not spread from one friction row through the fuel to every gas-side term
             text = (f"non-finite temperature derivatives at nodes {', '.join(f.bad)}; last good values at "
-                    f"t = {last_good['t']:.3f} s: {last}" + _culprits(model, f, s_cur))
+                    f"t = {last_good['t']:.3f} s: {last}"
+                    + (_culprits_films_held(model, f, last_good, inputs, s_cur) or _culprits(model, f, s_cur)))
         else:  # only energy integrals: a heat flow too large for a double, at finite temperature derivatives
             text = (f"non-finite energy integrals of {', '.join(f.integrals)}; the nodes changing fastest at "
                     f"t = {last_good['t']:.3f} s are {_suspects(model, last_good)}")
@@ -232,6 +245,10 @@ def simulate(model, schedule: Schedule | None = None, t_end: float | None = None
         raise SimulationError(f"the solver stopped ({f.message}): the model diverges or is too stiff; the nodes "
                               f"changing fastest at t = {last_good['t']:.3f} s are {_suspects(model, last_good)}",
                               location=f"t = {f.t:.3f} s", partial=partial) from None
+    except _FilmFault as f:  # also where shorter steps did not help: the model has no solution there
+        partial = _assemble(model, schedule, ts, zs, ss, events_log, stats, wall0, x0, z0) if ts else None
+        text = f.error.message + _culprits_films_held(model, f, last_good, inputs, s_cur)
+        raise SimulationError(text, location=f.error.location, partial=partial) from None
     except SimulationError as exc:
         if exc.partial is None and ts:
             exc.partial = _assemble(model, schedule, ts, zs, ss, events_log, stats, wall0, x0, z0)
@@ -323,6 +340,23 @@ def _culprits(model, fault, s_cur) -> str:
             obs = model.observe(fault.t, fault.z[: model.n], fault.u, s_cur)
     except Exception:  # the words of an error must not raise another one
         return ""
+    return _not_finite(model, obs)
+
+
+def _culprits_films_held(model, fault, last_good, inputs, s_cur) -> str:
+    """For a film balance without a solution: the terms not finite at the failing state with the films held at the
+    last good state's values (a friction row that turns NaN feeds the fuel, the gas heat and so every film)."""
+    t, z, u = fault.t, fault.z, fault.u
+    try:
+        with np.errstate(all="ignore"):
+            y = model.algebraic(last_good["t"], np.asarray(last_good["x"]), inputs(last_good["t"]), s_cur)
+            obs = model.observe_with(t, z[: model.n], y, u, s_cur)
+    except Exception:  # the words of an error must not raise another one
+        return ""
+    return _not_finite(model, obs)
+
+
+def _not_finite(model, obs) -> str:
     bad = [k for k, v in obs.items() if not k.startswith("T:") and not np.all(np.isfinite(v))]
     if not bad:
         return ""
