@@ -63,6 +63,9 @@ def test_graph_error_is_a_thermograph_error():
      r"node cell: temperature 20 K lies outside the physical bounds of a run, 150-1500 K; temperatures are in K: "
      r"did you mean 20 degC, 293.15 K\?"),
     (lambda g: g.set_initial("sump", 80.0), r"node sump: start temperature \(initial\) 80 K lies outside"),
+    # the clash names what the name is: a signal is not a "parameter/input"
+    (lambda g: g.signal("T_block", 300.0, "K"), r"signal 'T_block' clashes with the temperature of node block"),
+    (lambda g: g.parameter("T_sump", 300.0, "K"), r"parameter 'T_sump' clashes with the temperature of node sump"),
     (lambda g: g.set_initial("block", 2000.0), r"node block: start temperature \(initial\) 2000 K lies outside the "
      r"physical bounds of a run, 150-1500 K$"),
 ])

@@ -126,6 +126,25 @@ def test_defined_names_off_their_rows_are_warned_about(tmp_path):
     assert resolve(read_workbook(path).parameters)["BORE"] == pytest.approx(0.0875)
 
 
+def test_a_moved_row_that_shifts_many_names_is_one_warning(tmp_path):
+    # one row cut and pasted at the end shifts every name below it by a row: 50 warnings would say the same
+    g = EngineGraph("many")
+    for i in range(8):
+        g.parameter(f"len_{i}", float(i + 1), "m")
+    path = write_workbook(g, tmp_path / "many.xlsx")
+    wb = openpyxl.load_workbook(path)
+    ws = wb["Parameters"]
+    first = [c.value for c in ws[2]]
+    ws.delete_rows(2)
+    ws.append(first)
+    wb.save(path)
+    warnings = read_workbook(path).metadata["warnings"]
+    assert len(warnings) == 1, warnings
+    assert warnings[0].startswith("Parameters!B2: 8 defined names refer to other cells than their rows' values "
+                                  "(len_1 refers to Parameters!B3; also len_2, len_3, len_4 ...)")
+    assert "Create from Selection" in warnings[0]
+
+
 def test_editing_bore_changes_derived_quantities(tmp_path):
     path = write_workbook(_bore_graph(), tmp_path / "bore.xlsx")
     wb = openpyxl.load_workbook(path)

@@ -87,7 +87,10 @@ class _Checker:
                 self.bad(f"duplicate name {n!r}: used by two parameters/inputs/switches/signals")
             seen[n] = "value"
             if n == "t" or (n.startswith("T_") and n[2:] in g.nodes):
-                self.bad(f"parameter/input {n!r} clashes with {'the time t' if n == 't' else 'the temperature of node ' + n[2:]}")
+                kind = ("parameter" if n in g.parameters else "input" if n in g.inputs else
+                        "switch" if n in g.switches else "signal")
+                self.bad(f"{kind} {n!r} clashes with "
+                         f"{'the time t' if n == 't' else 'the temperature of node ' + n[2:]}: rename one of them")
         seen = {}
         for kind, names in (("link", g.links), ("flow", g.flows), ("source", g.sources),
                             ("friction term", g.frictions)):

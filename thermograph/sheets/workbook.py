@@ -25,6 +25,7 @@ from thermograph.graph.model import FRICTION_TOTAL, STANDARD_INPUTS, valid_name
 from thermograph.sheets import schema
 from thermograph.sheets.formula import NameTable, name_problem, parse_formula
 from thermograph.sheets.formula_syntax import NOT_SI
+from thermograph.sheets.unit_checks import celsius_read_as_kelvin
 from thermograph.sheets.functions import REGISTRY
 from thermograph.sheets.schema import EXCEL_RESERVED as _EXCEL_RESERVED
 from thermograph.sheets.schema import MAX_ROWS
@@ -673,7 +674,7 @@ class _Reader:
             P.raise_if_any()
         g.metadata["cells"] = dict(self.cells)
         g.metadata["warnings"] = self.warnings + _switching_on_temperature(g, self.cells) + \
-            _defined_name_problems(wb, params)
+            celsius_read_as_kelvin(g, self.cells) + _defined_name_problems(wb, params)
         return g
 
     def _check_operating(self, op: dict):
@@ -814,7 +815,7 @@ def _defined_name_problems(wb, params) -> list[str]:
     names were made leave each name on another row's value: Excel then shows other numbers than thermograph
     computes, silently. Returns one warning per such row, naming its cells."""
     names = {k.lower(): dn for k, dn in wb.defined_names.items()}
-    out, unnamed = [], []
+    out, unnamed, moved = [], [], []
     for n, row in params:
         cell = row["value"][1]  # "Parameters!B7"
         sheet, ref = cell.split("!")
@@ -828,9 +829,16 @@ def _defined_name_problems(wb, params) -> list[str]:
             dest = []
         if dest != [(sheet, ref)]:
             where = ", ".join(f"{ws}!{r}" for ws, r in dest) or repr(dn.attr_text)
+            moved.append((cell, n, where))
             out.append(f"{cell}: the defined name {n} refers to {where}, not to this row's value: Excel computes the "
                        f"formulas that use {n} from there and thermograph from this row (rows sorted or moved after "
                        f"the names were made?); point the name at {cell} in Excel's Name Manager")
+    if len(moved) > 3:  # one row moved shifts every name below it: one line, the first rows and the remedy
+        (cell, n, where), rest = moved[0], ", ".join(m[1] for m in moved[1:4])
+        out = [f"{cell}: {len(moved)} defined names refer to other cells than their rows' values ({n} refers to "
+               f"{where}; also {rest} ...): Excel computes the formulas that use them from there and thermograph from "
+               f"the rows (rows sorted or moved after the names were made?); delete those names, select the name "
+               f"and value columns and use Formulas > Create from Selection > Left column"]
     if len(unnamed) > 3:  # a workbook made without names: one line, and the way to make them all at once
         first = ", ".join(u[0] for u in unnamed[:5]) + (" ..." if len(unnamed) > 5 else "")
         out.insert(0, f"{unnamed[0][1]}: {len(unnamed)} parameter rows have no defined name ({first}): Excel gives "
