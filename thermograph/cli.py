@@ -410,6 +410,7 @@ def cmd_sweep(args) -> int:
     w.writerows(rows)
     units = {k: graph.parameters[k].unit for k in vary}
     units.update({k: "degC" for k in rows[0] if k.startswith(("T_end:", "T_max:"))})
+    units.update({k: "s" for k in rows[0] if k.startswith("t_90degC:")})
     units.update({"fuel_g": "g", "friction_kJ": "kJ", "closure_relative": "-"})
     doc = {"engine": graph.name, "cycle": cycle.name, "start": start, "scheduler": res.scheduler,
            "vary": {k: v.tolist() for k, v in vary.items()}, "units": {k: units[k] for k in rows[0] if k in units},

@@ -55,6 +55,16 @@ def test_a_name_a_sweep_cannot_vary_is_refused_before_its_values():
         validate_values(g, parse_varies(["N=1000:2000:2"]))
     with pytest.raises(ThermographError, match=r"cannot vary hA: it is a formula"):
         validate_values(_model().graph, parse_varies(["hA=1:2:2"]))
+    # another input is set over time by a cycle file, not by fixed:RPM:NM:SECONDS; a signal is a formula
+    g.input("P_heater", "W", nominal=0.0)
+    g.signal("T_out", 300.0, "K")
+    with pytest.raises(ThermographError, match=r"--vary P_heater: P_heater is an input of the cycle, not a "
+                                               r"parameter; a cycle CSV with a P_heater column \(time_s,N,torque,"
+                                               r"P_heater\) sets it"):
+        validate_values(g, parse_varies(["P_heater=0:1000:2"]))
+    with pytest.raises(ThermographError, match=r"--vary T_out: T_out is a signal, computed from other quantities, "
+                                               r"not a parameter"):
+        validate_values(g, parse_varies(["T_out=300:400:2"]))
 
 
 def test_counts_take_whole_values_and_a_generated_layout_is_not_varied():
@@ -193,3 +203,17 @@ def test_each_variant_has_the_fuel_and_friction_work_of_its_own_run():
         assert res.friction_kJ[b] == pytest.approx(s["friction"]["total_work_kJ"], rel=1e-4)
         assert res.rows()[b]["fuel_g"] == res.fuel_g[b]
     assert res.friction_kJ[1] != res.friction_kJ[0]  # the cooler changes the oil's temperature, so its friction
+
+
+def test_each_variant_says_when_its_nodes_reach_90_degc():
+    # C dT/dt = Q - hA (T - T_amb) from T_amb: T reaches T90 at t = -C/(hA) ln(1 - (T90 - T_amb) hA / Q),
+    # if Q/(hA) > T90 - T_amb: h = 1 and 2 W/(m^2 K) settle 200 and 100 K above ambient and pass 90 degC after
+    # 172 and 241 s; h = 10 settles 20 K above it and never does
+    m = _model()
+    res = sweep(m, {"h": [1.0, 2.0, 10.0]}, Schedule({"T_amb": T_AMB}), 600.0, start=T_AMB, scheduler="serial")
+    T90, C, A, Q = 363.15, 200.0, 0.5, 100.0
+    for b, h in enumerate((1.0, 2.0)):
+        hA = h * A
+        exact = -C / hA * np.log(1 - (T90 - T_AMB) * hA / Q)
+        assert res.rows()[b]["t_90degC:mass"] == pytest.approx(exact, abs=0.05)  # 1 s samples, linear between
+    assert res.rows()[2]["t_90degC:mass"] is None

@@ -28,9 +28,13 @@ import numpy as np
 from thermograph.errors import ThermographError
 from thermograph.simulate.balances import friction_work
 from thermograph.simulate.batch import simulate_batch
+from thermograph.simulate.crossing import first_crossing
 from thermograph.simulate.inputs import Schedule
 
 KELVIN = 273.15
+#: The warm-up milestone a sweep reports for every node, the run's headline one: 90 degC, the fully warm oil of
+#: the friction model's viscosity ratios (thesis Section 3.9). [K]
+WARM_K = 90.0 + KELVIN
 #: Variants per task: big enough that one vectorised batch amortises the solver's Python per step.
 DEFAULT_CHUNK = 100
 
@@ -69,9 +73,19 @@ def parse_varies(specs) -> dict[str, np.ndarray]:
 def check_name(graph, name: str) -> None:
     """Raise unless ``name`` is a parameter a sweep can vary: a number in the workbook, not a formula or an input."""
     import difflib
-    if name in graph.inputs or name in ("N", "torque", "T_amb"):
+    if name in ("N", "torque"):
         raise ThermographError(f"--vary {name}: {name} is an input of the cycle, not a parameter; a fixed point "
                                f"sets it with --cycle fixed:RPM:NM:SECONDS (one sweep per operating point)")
+    if name in graph.inputs or name == "T_amb":
+        how = ("--ambient DEGC or a start temperature sets it" if name == "T_amb" else
+               f"a cycle CSV with a {name} column (time_s,N,torque,{name}) sets it over time")
+        raise ThermographError(f"--vary {name}: {name} is an input of the cycle, not a parameter; {how} "
+                               f"(one sweep per cycle)")
+    if name in graph.signals or name in graph.switches:
+        kind = "a signal, computed from other quantities" if name in graph.signals else "a switch of the Events sheet"
+        cell = graph.metadata.get("cells", {}).get(f"{'signal' if name in graph.signals else 'switch'} {name}")
+        raise ThermographError(f"--vary {name}: {name} is {kind}{f' ({cell})' if cell else ''}, not a parameter; "
+                               f"vary the parameters its formula reads")
     if name not in graph.parameters:
         close = difflib.get_close_matches(name, list(graph.parameters), n=3)
         raise ThermographError(f"--vary {name}: no parameter {name!r} in {graph.name}"
@@ -177,8 +191,11 @@ def _run_chunk(model, variants, schedule, t_end, start, rtol, atol, output_dt):
         if "fuel" in r.observables:
             fuel[b] = np.trapezoid(r.observables["fuel"], r.time) if len(r.time) > 1 else 0.0
         friction[b] = sum(friction_work(r).values()) / 1e3
+    warm = np.array([[np.nan if (tc := first_crossing(res.time, res.T[b, i], WARM_K)) is None else tc
+                      for i in range(res.T.shape[1])] for b in range(len(res))])
     return {"final": res.T[:, :, -1], "max": res.T.max(axis=2), "closure": res.closure_relative,
-            "fuel_g": fuel, "friction_kJ": friction, "steps": res.stats["steps"], "wall_s": res.stats["wall_s"]}
+            "fuel_g": fuel, "friction_kJ": friction, "warm_s": warm, "steps": res.stats["steps"],
+            "wall_s": res.stats["wall_s"]}
 
 
 @dataclass
@@ -196,6 +213,9 @@ class SweepResult:
     fuel_g, friction_kJ
         Fuel over the run (NaN for an engine without a fuel model) [g] and the work of every friction term
         together [kJ], per variant, as ``summary.json`` of a run gives them.
+    warm_s
+        When each state node first reaches 90 degC (NaN: not in the run), shape (variants, states), from the
+        1 s samples as a run's ``warm_up``. [s]
     """
 
     states: tuple
@@ -207,10 +227,11 @@ class SweepResult:
     stats: dict = field(default_factory=dict)
     fuel_g: np.ndarray | None = None
     friction_kJ: np.ndarray | None = None
+    warm_s: np.ndarray | None = None
 
     def rows(self) -> list[dict]:
         """One flat record per variant: the varied values, fuel [g] and friction work [kJ], final and peak
-        temperatures [degC], closure."""
+        temperatures [degC], when each node reaches 90 degC [s] (None: not reached), closure."""
         out = []
         for b, v in enumerate(self.variants):
             row = dict(v)
@@ -220,6 +241,9 @@ class SweepResult:
                 row["friction_kJ"] = float(self.friction_kJ[b])
             row.update({f"T_end:{s}": float(self.final[b, i] - KELVIN) for i, s in enumerate(self.states)})
             row.update({f"T_max:{s}": float(self.peak[b, i] - KELVIN) for i, s in enumerate(self.states)})
+            if self.warm_s is not None:
+                row.update({f"t_90degC:{s}": None if np.isnan(self.warm_s[b, i]) else float(self.warm_s[b, i])
+                            for i, s in enumerate(self.states)})
             row["closure_relative"] = float(self.closure_relative[b])
             out.append(row)
         return out
@@ -302,7 +326,7 @@ def sweep(model, vary: Mapping[str, Sequence[float]], schedule: Schedule | None 
     return SweepResult(tuple(model.states), variants, np.concatenate([p["final"] for p in parts]),
                        np.concatenate([p["max"] for p in parts]), np.concatenate([p["closure"] for p in parts]),
                        label, stats, np.concatenate([p["fuel_g"] for p in parts]),
-                       np.concatenate([p["friction_kJ"] for p in parts]))
+                       np.concatenate([p["friction_kJ"] for p in parts]), np.concatenate([p["warm_s"] for p in parts]))
 
 
 __all__ = ["sweep", "SweepResult", "grid", "parse_vary", "dask_client"]
