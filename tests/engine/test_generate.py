@@ -139,3 +139,16 @@ def test_a_new_bore_lists_the_viper_sizes_it_keeps():
     assert "IN_VALVE_DIA" not in kept  # set, so not kept
     _, same_bore = generate("viper", {"NUM_CYL": 3})
     assert not any(n.startswith("kept the VIPER's ") for n in same_bore)
+
+
+def test_an_engine_outside_the_passenger_car_range_is_told_its_correlations_are_extrapolated():
+    from thermograph.engine.generate import correlation_range_note, dimensions_with
+    # a 2.1 l-per-cylinder, 130 mm bore layout (diesel-like): both outside 0.25-0.75 l and 65-100 mm
+    big, _ = dimensions_with({"BORE": 0.130, "STROKE": 0.160, "NUM_CYL": 6, "COOL_LEN": 0.18, "BORE_SPACE": 0.15,
+                              "CON_ROD": 0.26, "BRG_DIA": 0.1, "PISTON_DEPTH": 0.12})
+    note = correlation_range_note(big)
+    assert note.startswith("outside the engines the correlations were fitted on: swept volume per cylinder 2.12 l "
+                           "(passenger-car gasoline engines: about 0.25-0.75 l); bore 130 mm")
+    # the VIPER (0.50 l, 87.5 mm) and a 1.0 l I3 (0.33 l, 71.9 mm) are inside
+    assert correlation_range_note(dimensions_with({})[0]) is None
+    assert correlation_range_note(dimensions_with({"BORE": 0.0719, "STROKE": 0.082, "NUM_CYL": 3})[0]) is None

@@ -60,6 +60,32 @@ BORE_STROKE_SIZED = ("BORE_SPACE", "HEAD_WIDTH", "IN_VALVE_DIA", "EX_VALVE_DIA",
                      "CON_ROD", "BRG_DIA", "BRG_LEN", "CRANKPIN_DIA", "CRANKPIN_LEN", "COOL_LEN")
 
 
+#: Swept volume per cylinder [m^3] and bore [m] of passenger-car gasoline engines, about the VIPER's 0.50 l and
+#: 87.5 mm (an estimate of the class, not a published limit): the engines behind the friction model (Patton,
+#: Nitschke and Heywood 1989, spark-ignition engines; Table 4.1's constants re-fitted on the VIPER, thesis
+#: Section 4.5) and the gas-side constants C1, C2 of QC1C2 chosen for the VIPER (Section 3.5).
+SI_CAR_RANGE = {"swept volume per cylinder": (0.25e-3, 0.75e-3, "l", 1e3), "bore": (0.065, 0.100, "mm", 1e3)}
+
+
+def correlation_range_note(dims: EngineDimensions) -> str | None:
+    """A sentence where the new engine lies outside the passenger-car gasoline engines the correlations come
+    from (:data:`SI_CAR_RANGE`), else None: a 12 l diesel-like layout generates, but its friction and gas-side
+    heat are the SI correlations' extrapolated."""
+    values = {"swept volume per cylinder": swept_volume(dims) / dims.num_cyl, "bore": dims.bore}
+    out = []
+    for what, (lo, hi, unit, k) in SI_CAR_RANGE.items():
+        v = values[what]
+        if not lo <= v <= hi:
+            out.append(f"{what} {v * k:.3g} {unit} (passenger-car gasoline engines: about {lo * k:g}-{hi * k:g} "
+                       f"{unit})")
+    if not out:
+        return None
+    return ("outside the engines the correlations were fitted on: " + "; ".join(out) + ". The friction model "
+            "(Patton et al. 1989 for spark-ignition engines, Table 4.1's constants fitted on the VIPER) and the "
+            "gas-side constants C1, C2 (chosen for the VIPER) are extrapolated there; calibrate the C_ rows against "
+            "the engine's own friction data")
+
+
 def dimensions_with(changes: dict[str, float], base: EngineDimensions = VIPER_DIMENSIONS):
     """``base`` with Table 3.1-3.2 variables changed by their PROMETS names (``{"BORE": 0.0719}``), in SI units.
 
@@ -155,6 +181,9 @@ def generate(like: str = "viper", changes: dict[str, float] | None = None, *, na
     if max_torque_Nm is None or max_speed_rpm is None:
         notes.append(f"rated range {speed:.0f} rev/min, {torque:.0f} N m (the VIPER's mean piston speed and "
                      f"full-load BMEP; --max-speed, --max-torque or the Operating sheet to change)")
+    outside = correlation_range_note(dims)
+    if outside:
+        notes.append(outside)
     notes.append("kept from the shipped engine: the Table 4.1 friction and pump constants, the gas-side "
                  "constants, the thermostat and the aNEDC's vehicle (the VIPER's Jaguar XF; Operating rows "
                  "vehicle_mass_kg, vehicle_gear_ratios ... describe another car)")
