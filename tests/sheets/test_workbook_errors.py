@@ -142,7 +142,14 @@ CASES = [
     ("negative friction", lambda s: s.update(
         Parameters=s["Parameters"] + [["V_d", 0.002]], Operating=[["key", "value"], ["displacement", "V_d"]],
         Friction=[["name", "group", "fmep [kPa]", "heat_to"], ["neg", "auxiliary", -20, "m1"]]),
-     WorkbookError, r"Friction!A2.*friction neg: fmep \[kPa\] must be positive, found -20"),
+     WorkbookError, r"^Friction!C2: friction neg: fmep \[kPa\] must be positive, found -20 at the nominal point "
+                    r"\(inputs at their nominal values\)$"),
+    # the formula's cell, and the formula as written: LN and 298.15, not sympy's log and 5963/20
+    ("friction not finite at the check points", lambda s: s.update(
+        Parameters=s["Parameters"] + [["V_d", 0.002]], Operating=[["key", "value"], ["displacement", "V_d"]],
+        Friction=[["name", "group", "fmep [kPa]", "heat_to"], ["cold_log", "auxiliary", "=5*LN(T_m1-298.15)", "m1"]]),
+     WorkbookError, r"^Friction!C2: friction cold_log: fmep \[kPa\] = 5\*LN\(T_m1-298.15\) does not evaluate to a "
+                    r"finite real number"),
     ("signal named time_s", lambda s: s.update(Signals=[["name", "expression"], ["time_s", "=C_m"]]),
      WorkbookError, r"^Signals!A2: signal 'time_s': that is the time column of every output file"),
     ("capacity and mass both", lambda s: s["Nodes"][0].append("mass") or s["Nodes"][1].append(20),

@@ -281,7 +281,8 @@ class _Checker:
                     self.bad(f"{label} = {expr} does not evaluate to a finite real number {self._where(expr, i)}")
                     return
                 if v < 0 or (v == 0 and not allow_zero):
-                    self.bad(f"{label} must be positive, found {v:g} {self._where(expr, i)} ({expr})")
+                    shown = "" if sp.sympify(expr).is_Number else f" ({expr})"  # a number is its value already
+                    self.bad(f"{label} must be positive, found {v:g} {self._where(expr, i)}{shown}")
                     return
 
         for n in g.nodes.values():

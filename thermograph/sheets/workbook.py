@@ -225,6 +225,7 @@ class _Reader:
         self.problems = _Problems(path)
         self.cells: dict[str, str] = {}  # "node liner_mid" -> "Nodes!A3"
         self.warnings: list[str] = []  # what reads but will not do what the cell suggests
+        self.fields: dict = {}  # (name cell, column) -> (cell, text as written, expression) of item formulas
 
     # ---------------------------------------------------------------- cells
     def text(self, row, col) -> str:
@@ -268,7 +269,10 @@ class _Reader:
             if required:
                 self.problems.add(loc, "expected a number or a formula, found an empty cell")
             return None
-        return self.parse(v, loc, positive)
+        e = self.parse(v, loc, positive)
+        if e is not None and "name" in row:  # a graph problem with this field names this cell and its text
+            self.fields[(row["name"][1], col)] = (loc, v, e)
+        return e
 
     def parse(self, v, loc, positive=False):
         try:
@@ -668,9 +672,8 @@ class _Reader:
         try:
             g.validate()
         except GraphError as exc:
-            mapped = [(self._locate("", p), p) for p in exc.problems]
-            for loc, msg in mapped:
-                P.add(loc, msg)
+            for problem in exc.problems:
+                P.add(*self._field(self._locate("", problem), problem))
             P.raise_if_any()
         g.metadata["cells"] = dict(self.cells)
         g.metadata["warnings"] = self.warnings + _switching_on_temperature(g, self.cells) + \
@@ -740,6 +743,26 @@ class _Reader:
             if row["key"][0] == key:
                 return row["value"][1]
         return "Operating"
+
+    #: Words of a graph problem that name a column other than by its header (``node x: heat capacity [J/K]``).
+    _FIELD_WORDS = {"specific heat": "cp", "heat capacity": "capacity", "start temperature": "initial"}
+
+    def _field(self, cell: str, problem: str) -> tuple[str, str]:
+        """A graph problem about one formula of a row: the formula's own cell, and its text as written instead of
+        sympy's rendering (``5*LN(T_sump-298.15)``, not ``5*log(T_sump - 5963/20)``)."""
+        m = _ITEM.search(problem)
+        if m is None:
+            return cell, problem
+        rest = problem[m.end():].lstrip(":, ")
+        head = re.split(r"\s*(?:=|:| must| does| uses| lies)", rest, maxsplit=1)[0]
+        words = re.sub(r"\[.*?\]", "", head).strip().lower()
+        column = self._FIELD_WORDS.get(words, words)
+        hit = self.fields.get((cell, column))
+        if hit is None:
+            return cell, problem
+        loc, text, expr = hit
+        written = str(text).strip().lstrip("=") if isinstance(text, str) else f"{text!r}"
+        return loc, problem.replace(f"= {expr} ", f"= {written} ").replace(f"({expr})", f"({written})")
 
     def _locate(self, location: str, message: str) -> str:
         """The cell of the item a graph problem names (``link x`` -> ``Links!A5``)."""
