@@ -73,3 +73,28 @@ def test_the_checks_catch_a_bad_page(browser, tmp_path):
     assert any("boom" in e for e in rep.errors)
     assert browser.other_requests(rep, bad) == ["http://127.0.0.1:9/x.png"]
     assert rep.probes["scripts"] == 1
+
+
+#: Opens every details box, then the page's width: a wide table or equation must scroll in its own box.
+OPEN_ALL_WIDTH = ("(() => { document.querySelectorAll('details').forEach(d => d.open = true);"
+                  " return document.documentElement.scrollWidth; })()")
+
+
+@pytest.fixture(scope="module")
+def viper_page(tmp_path_factory):
+    """The shipped VIPER's report over a minute at a fixed point: its parameter tables and balances are wide."""
+    from pathlib import Path
+
+    from thermograph.cli import main
+    out = tmp_path_factory.mktemp("viper")
+    workbook = Path(__file__).resolve().parents[2] / "engines" / "viper.xlsx"
+    assert main(["run", str(workbook), "--cycle", "fixed:2000:30:60", "--out", str(out), "--quiet"]) == 0
+    return out / "report.html"
+
+
+def test_at_800_px_nothing_widens_the_page(browser, viper_page):
+    page = viper_page
+    rep, _ = browser.open(page, width=800, probes={"closed": "document.documentElement.scrollWidth",
+                                                  "open": OPEN_ALL_WIDTH})
+    assert rep.errors == []
+    assert rep.probes["closed"] <= 800 and rep.probes["open"] <= 800, rep.probes

@@ -105,5 +105,28 @@ def test_each_run_keeps_its_colour_on_every_panel_and_frames_must_be_a_mapping(c
     node = next(n for n, d in cli_summary["warm_up"]["nodes"].items() if d["reached_s"]["90"])
     hot["warm_up"]["nodes"][node]["reached_s"]["90"] = 0.0
     t90 = _row(comparison([cli_summary, hot], ["cold", "hot"]), f"/warm_up/nodes/{node}/reached_s/90")
-    assert t90["delta"][1] == -cli_summary["warm_up"]["nodes"][node]["reached_s"]["90"]
     assert t90["delta_percent"] == [None, None]
+
+
+def test_no_per_cent_of_celsius_or_across_a_sign_change_and_no_time_from_a_start_above_90(cli_summary):
+    cold, hot = copy.deepcopy(cli_summary), copy.deepcopy(cli_summary)
+    node = next(n for n, d in cold["warm_up"]["nodes"].items() if d["reached_s"]["90"])
+    hot["warm_up"]["nodes"][node]["reached_s"]["90"] = 0.0  # already above 90 degC at the start
+    term = next(iter(cold["oil_heat_sources"]["terms"]))
+    cold["oil_heat_sources"]["terms"][term], hot["oil_heat_sources"]["terms"][term] = 41.2, -449.6
+    cold["energy"]["storage"], hot["energy"]["storage"] = 100.0, 100.0 - 5.44e-4
+    sump = cold["final"]["T_degC"]["sump"]
+    hot["final"]["T_degC"]["sump"] = sump + 2.7
+    table = comparison([cold, hot], ["cold", "hot"])
+    t90 = _row(table, f"/warm_up/nodes/{node}/reached_s/90")
+    assert t90["texts"][1] == "at the start" and t90["delta"][1] is None and t90["delta_texts"][1] == "—"
+    T = _row(table, "/final/T_degC/sump")
+    assert T["delta"][1] == pytest.approx(2.7) and T["delta_percent"] == [None, None]  # a K difference, no %
+    oil = _row(table, f"/oil_heat_sources/terms/{term}")
+    assert oil["delta"][1] == pytest.approx(-490.8) and oil["delta_percent"][1] is None
+    # fixed decimals of the unit down the column: a small difference does not switch to 1e-4 notation
+    st = _row(table, "/energy/storage")
+    assert st["delta_texts"] == ["0.0", "0.0"] and _row(table, "/energy/friction")["delta_texts"][1] == "0.0"
+    from thermograph.report.compare import render_comparison
+    page = render_comparison([cold, hot], ["cold", "hot"])
+    assert "e-04" not in page and ">at the start<" in page and "-490.8" in page and "-1192" not in page

@@ -9,7 +9,7 @@ import pytest
 from conftest import FORMULA, HOSTILE
 from thermograph.report.tables import fmt, resolve
 
-SECTIONS = {"summary": "Run summary", "fuel": "Fuel energy utilisation", "audit": "Energy audit of every node group",
+SECTIONS = {"results": "Results", "summary": "Run summary", "fuel": "Fuel energy utilisation", "audit": "Energy audit of every node group",
             "friction": "Friction distribution", "friction-time": "Friction against time",
             "temperatures": "Key temperatures", "oil": "Oil heat sources", "bearings": "Main bearing heat destinations",
             "graph": "Model graph", "equations": "Equations as compiled"}
@@ -150,3 +150,44 @@ def test_a_long_run_also_shows_its_warm_up_on_its_own_time_axis(tmp_path):
         out = tmp_path / str(seconds)
         assert main(["run", "demo", "--cycle", f"fixed:1500:40:{seconds}", "--out", str(out), "--quiet"]) == 0
         assert (out / "report.html").read_text().count("where a long run's warm-up happens") == want
+
+
+def _section(html: str, sid: str) -> str:
+    return re.search(rf'<section id="{sid}".*?</section>', html, re.S).group(0)
+
+
+def test_results_come_first_and_hold_the_headline_numbers(page, cli_summary):
+    p = parse(page)
+    assert p.h2[0] == "Results" and p.h2[1] == "Run summary"  # solver statistics after the results
+    res = _section(page, "results")
+    keys = {k for k, *_ in parse(res).cells}
+    assert {"/friction_kJ/total", "/friction_kJ/rubbing", "/final/FMEP_kPa/total", "/final/FMEP_kPa/rubbing",
+            "/energy/closure_relative"} <= keys
+    assert "/solver/nfev" not in keys and "right-hand side evaluations" not in res
+    # the first two key nodes' 90 degC milestones, as `run` prints them: a time, or words where there is none
+    for n, doc in list(cli_summary["warm_up"]["nodes"].items())[:2]:
+        t = doc["reached_s"]["90"]
+        if t:
+            assert f"/warm_up/nodes/{n}/reached_s/90" in keys
+        else:
+            assert f"{n} reaches 90 degC [s]</td><td class=\"num\">{'at the start' if t == 0 else 'not in the run'}" in res
+    assert "No cautions" in res
+
+
+def test_results_show_the_cautions_and_a_milestone_reached_at_the_start(hostile_run):
+    import copy
+    from thermograph.report.html import render_run
+    result, summary = hostile_run
+    s = copy.deepcopy(summary)
+    s["cautions"] = ["the rubbing surfaces started as cold as -30 degC"]
+    first = next(iter(s["warm_up"]["nodes"]))
+    s["warm_up"]["nodes"][first]["reached_s"]["90"] = 0.0
+    res = _section(render_run(result, s, figures=False), "results")
+    assert "the rubbing surfaces started as cold as -30 degC" in res and "No cautions" not in res
+    assert f"{first} reaches 90 degC [s]</td><td class=\"num\">at the start</td>" in res
+
+
+def test_a_single_phase_is_no_band_over_the_plots(page, cli_summary):
+    # the demo ran one fixed point: its one phase spans the run, and neither shading nor label says anything
+    (label, *_), = cli_summary["phases"]
+    assert f">{label}<" not in page

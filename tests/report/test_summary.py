@@ -263,3 +263,74 @@ def test_the_viper_at_full_load_from_minus_30_degc_says_its_fuel_loop_failed(mon
     from thermograph.engine.viper import viper_engine
     cautions = _soaked_summaries(viper_engine(), "fixed:6000:250:20", (243.15, 298.15), "cautions", "fuel-pumping")
     assert len(cautions[243.15]) == 1 and cautions[298.15] == []
+
+
+def test_the_fuel_energy_is_followed_to_where_it_went_on_the_viper():
+    # Eq. 3.22 and 3.38: fuel = brake + exhaust + heat to the ambient + heat stored + unburnt (1 - eta_c) fuel +
+    # the fuel pump's work, which heats no node; only the sampled signals' trapezoidal rule stays (audit R16)
+    from pathlib import Path
+
+    from thermograph.compile import compile_graph
+    from thermograph.engine.cycles import get_cycle
+    from thermograph.report.html import render_run
+    from thermograph.report.summary import engine_summary
+    from thermograph.sheets.workbook import read_workbook
+    from thermograph.simulate import Schedule, simulate
+    model = compile_graph(read_workbook(Path(__file__).parents[2] / "engines" / "viper.xlsx"))
+    cycle = get_cycle("fixed:2000:30:120")
+    sched = Schedule.from_cycle(cycle)
+    sched.signals["T_amb"] = 298.15
+    result = simulate(model, sched, start="cold")
+    s = engine_summary(result, cycle=cycle, start="cold")
+    fu, e = s["fuel_utilisation"], s["energy"]
+    d = fu["destinations_kJ"]
+    assert fu["eta_c"] == model.parameter("eta_c") < 1
+    assert d["unburnt"] == pytest.approx((1 - model.parameter("eta_c")) * e["fuel"], rel=1e-12)
+    assert d["outside"] == pytest.approx(sum(s["friction_heat_outside_kJ"].values()), rel=1e-12) and d["outside"] > 0
+    assert fu["destinations_sum_kJ"] == pytest.approx(sum(d.values()), rel=1e-12)
+    # the rest is sampling error, far below either of the two rows that were missing
+    assert abs(fu["rest_kJ"]) < 0.1 * min(d["unburnt"], d["outside"]) and abs(fu["rest_kJ"]) < 1e-3 * e["fuel"]
+    page = render_run(result, s, figures=False)
+    assert "Where the fuel energy went" in page and "unburnt fuel (1 - eta_c)" in page
+    assert 'data-key="/fuel_utilisation/destinations_kJ/outside"' in page
+
+
+def test_heat_taken_from_the_exhaust_is_said_to_be_counted_twice(tmp_path):
+    # A boundary at the exhaust gas temperature (T_exhaust + 273.15) with a 3 W/K exchanger to the sump: the heat
+    # enters the engine, but the exhaust energy is the engine-out exhaust_power, which no link debits (audit D2).
+    # Reference: the exchanger's own energy integral, and the fuel's destinations closing with that heat taken off.
+    from pathlib import Path
+
+    import openpyxl
+
+    from thermograph.compile import compile_graph
+    from thermograph.engine.cycles import get_cycle
+    from thermograph.report.summary import engine_summary
+    from thermograph.sheets.workbook import read_workbook
+    from thermograph.simulate import Schedule, simulate
+    wb = openpyxl.load_workbook(Path(__file__).parents[2] / "engines" / "viper.xlsx")
+
+    def add(sheet, **values):
+        ws = wb[sheet]
+        header = [str(c.value).split(" ")[0] for c in ws[1]]
+        row = ws.max_row + 1
+        for k, v in values.items():
+            ws.cell(row, header.index(k) + 1, v)
+    add("Nodes", name="exhaust_gas", kind="boundary", temperature="=T_exhaust+273.15", group="exhaust")
+    add("Links", name="exh_oil_hx", kind="resistance", a="exhaust_gas", b="sump", R="=1/3")
+    path = tmp_path / "exhaust_hx.xlsx"
+    wb.save(path)
+    model = compile_graph(read_workbook(path))
+    cycle = get_cycle("fixed:2000:30:120")
+    sched = Schedule.from_cycle(cycle)
+    sched.signals["T_amb"] = 298.15
+    result = simulate(model, sched, start="cold")
+    s = engine_summary(result, cycle=cycle, start="cold")
+    taken = result.audit.energies["exh_oil_hx"] / 1e3
+    assert taken > 100  # about 3 W/K x 700 K for 120 s
+    assert s["energy"]["from_boundaries"] == {"exhaust_gas": pytest.approx(taken, rel=1e-9)}
+    assert any(c.startswith(f"Heat came into the engine from boundaries at the exhaust gas temperature "
+                            f"({taken:.4g} kJ from exhaust_gas)") for c in s["cautions"]), s["cautions"]
+    fu = s["fuel_utilisation"]
+    assert fu["destinations_kJ"]["from_boundaries"] == pytest.approx(-taken, rel=1e-9)
+    assert abs(fu["rest_kJ"]) < 1e-3 * s["energy"]["fuel"]

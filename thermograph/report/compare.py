@@ -18,7 +18,7 @@ import numpy as np
 
 from thermograph.errors import ThermographError
 from thermograph.report.files import atomic_write_text
-from thermograph.report.tables import fmt, pointer, resolve
+from thermograph.report.tables import UNIT_FORMATS, fmt, pointer, resolve
 
 #: (section, path in the summary, unit): the quantities compared, in order; ``*`` expands over keys.
 QUANTITIES = (
@@ -66,6 +66,29 @@ def _label(section, path):
     return path[-2] if section == "node group stored" else path[-1]
 
 
+def _ratio_means_something(section: str, unit: str, ref, value) -> bool:
+    """Whether a difference in per cent of the reference means anything.
+
+    Not for a relative closure (round-off), a time to 90 degC (a time from the start: a hot start's is no -100 %),
+    a temperature in degC (a per cent of a Celsius value depends on where the scale starts; the difference in K
+    is the quantity), nor where the two values differ in sign (an oil losing heat where the other run's gains it:
+    -1192 % says nothing) or the reference is zero."""
+    if unit in ("relative", "degC") or section == "time to 90 degC":
+        return False
+    return bool(ref) and value is not None and value * ref >= 0
+
+
+def fixed_text(v, unit: str) -> str:
+    """A difference as text in its unit's fixed decimals (tables' formats, no switch to 1e-4 notation within a
+    column, no negative zero); — for None."""
+    if v is None:
+        return "—"
+    if unit not in UNIT_FORMATS:
+        return fmt(v, unit)
+    text = UNIT_FORMATS[unit].format(v)
+    return text[1:] if text.startswith("-") and float(text) == 0 else text
+
+
 def comparison(summaries: Sequence[Mapping], labels: Sequence[str] | None = None, reference: int = 0) -> dict:
     """Every quantity of several runs side by side, with differences to the ``reference`` run.
 
@@ -82,7 +105,9 @@ def comparison(summaries: Sequence[Mapping], labels: Sequence[str] | None = None
     -------
     dict
         ``{"labels": [...], "reference": label, "rows": [{"section", "quantity", "unit", "key", "values",
-        "texts", "delta", "delta_percent"}]}``; absent values are None.
+        "texts", "delta", "delta_percent", "delta_texts", "percent_texts"}]}``; absent values are None, and so
+        are differences that are no quantity (:func:`_ratio_means_something`; a time to 90 degC of 0 s, shown
+        as "at the start").
     """
     summaries = list(summaries)
     if len(summaries) < 2:
@@ -107,15 +132,18 @@ def comparison(summaries: Sequence[Mapping], labels: Sequence[str] | None = None
                 vals.append(float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None)
             if all(v is None for v in vals):
                 continue
-            ref = vals[reference]
-            delta = [None if v is None or ref is None else v - ref for v in vals]
-            # a relative closure is round-off and a time to 90 degC of 0 (a hot start) is no -100 %: ratios of
-            # either between runs mean nothing
-            ratio = unit != "relative" and section != "time to 90 degC"
-            pct = [None if d is None or not ref or not ratio else 100.0 * d / abs(ref) for d in delta]
+            milestone = section == "time to 90 degC"
+            # a milestone at 0 s was passed before the run began (a hot start): no time to subtract from another
+            usable = [None if v is None or (milestone and v == 0) else v for v in vals]
+            ref = usable[reference]
+            delta = [None if v is None or ref is None else v - ref for v in usable]
+            pct = [None if d is None or not _ratio_means_something(section, unit, ref, usable[i]) else
+                   100.0 * d / abs(ref) for i, d in enumerate(delta)]
+            texts = ["at the start" if milestone and v == 0 else fmt(v, unit) for v in vals]
             rows.append({"section": section, "quantity": _label(section, p), "unit": unit, "key": key,
-                         "values": vals, "texts": [fmt(v, unit) for v in vals], "delta": delta,
-                         "delta_percent": pct})
+                         "values": vals, "texts": texts, "delta": delta, "delta_percent": pct,
+                         "delta_texts": [fixed_text(d, unit) for d in delta],
+                         "percent_texts": [fixed_text(x, "%") for x in pct]})
     return {"labels": labels, "reference": labels[reference], "rows": rows}
 
 

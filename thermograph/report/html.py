@@ -53,6 +53,7 @@ def _figures(result, summary: dict, terms) -> dict[str, Markup]:
     t = result.time
     obs = result.observables
     phases = summary.get("phases", ())
+    phases = phases if len(phases) > 1 else ()  # one phase over the whole run (a fixed point) marks nothing
     figs: dict[str, str] = {}
     e = summary["energy"]
     if summary.get("fuel_utilisation"):
@@ -125,10 +126,12 @@ def context(result, summary: dict, figures: bool = True, terms=None, equations=N
             row["mathml"] = Markup(row["mathml"]) if row["mathml"] else None
     return {
         "s": s,
+        "result_rows": tables.result_rows(s),
         "run_rows": tables.run_rows(s),
         "closure_rows": tables.closure_rows(s),
         "energy_rows": tables.energy_rows(s),
         "fuel_rows": tables.fuel_rows(s),
+        "fuel_destination_rows": tables.fuel_destination_rows(s),
         "fuel_mass": tables.num(s, "g", "fuel_g"),
         "group_rows": tables.group_rows(s),
         "group_balance_rows": tables.group_balance_rows(s),

@@ -187,6 +187,46 @@ def _cold_friction_note(g, obs) -> str | None:
             "terms' viscosity indices.")
 
 
+def _boundary_heat(terms, g, outside_ambient: bool = True) -> dict[str, float]:
+    """Net heat [kJ] into the engine from each boundary node, those outside the ambient (group ``ambient`` or
+    none) only by default: a heat exchanger on the exhaust, a test-cell supply; a boundary is a reservoir, so
+    this heat enters from outside the energy balance of the fuel."""
+    out = {}
+    for n in g.nodes.values():
+        if n.kind == "boundary" and not (outside_ambient and n.group in ("ambient", "")):
+            q = -_heat_into(terms, g, lambda x, name=n.name: x.name == name) / 1e3
+            if q:
+                out[n.name] = q
+    return out
+
+
+#: The exhaust signal of the fuel's energy balance (Eq. 3.22): the engine-out exhaust enthalpy flow [W].
+EXHAUST_SIGNAL = "exhaust_power"
+
+
+def _exhaust_recovery_note(g, terms) -> str | None:
+    """A caution where a boundary whose temperature is the exhaust's (it reads ``exhaust_power``, directly or
+    through a signal such as T_exhaust) gives heat to the engine: the exhaust energy is the engine-out
+    exhaust_power, which no link debits, so that heat is counted twice (once in the exhaust, once in the engine)."""
+    reads = {EXHAUST_SIGNAL}
+    changed = True
+    while changed:  # the signals that depend on the exhaust power, directly or through other signals
+        changed = False
+        for name, (expr, _) in g.signals.items():
+            if name not in reads and {s.name for s in expr.free_symbols} & reads:
+                reads.add(name)
+                changed = True
+    hot = {n: q for n, q in _boundary_heat(terms, g, outside_ambient=False).items()
+           if g.nodes[n].temperature is not None and {s.name for s in g.nodes[n].temperature.free_symbols} & reads
+           and abs(q) >= 1.0}
+    if not hot:
+        return None
+    parts = ", ".join(f"{q:.4g} kJ from {n}" for n, q in hot.items())
+    return (f"Heat came into the engine from boundaries at the exhaust gas temperature ({parts}): the exhaust "
+            f"energy reported is the engine-out {EXHAUST_SIGNAL} (Eq. 3.22), which no link debits, so that heat is "
+            f"counted in the exhaust as well; the exhaust leaving the exchanger carries that much less.")
+
+
 def _boiling_coolant_note(model, obs) -> str | None:
     """A note when the coolant is ever above its saturation temperature (``T_sat_coolant``): the model treats it
     as a liquid (nucleate boiling at the walls, not bulk boiling), so a start or a run up there is out of range."""
@@ -253,6 +293,30 @@ def _fuel_utilisation(energy, delivered) -> dict | None:
     used["losses"] = total_in - sum(used.values())
     return {"fuel_kJ": fuel, "in_kJ": total_in, "kJ": used,
             "percent": {k: 100.0 * v / total_in for k, v in used.items()}}
+
+
+#: The workbook parameter of the combustion efficiency (Eq. 3.38): the share of the fuel's heating value released.
+COMBUSTION_EFFICIENCY = "eta_c"
+
+
+def _fuel_destinations(fu, energy, eta_c, outside_kJ) -> None:
+    """Where the fuel energy went, added to the fuel utilisation ``fu`` as ``destinations_kJ`` [kJ]: the brake
+    work delivered, the exhaust, the heat to the ambient (the coolant's through the radiator included), the heat
+    stored, the unburnt fuel ``(1 - eta_c) W_fuel`` (Eq. 3.38) and the work leaving the model (friction terms
+    whose heat enters no node: the fuel pump). With the energy audit's closure they add up to the fuel energy
+    (and the wheels' motoring work); ``rest_kJ`` is what they miss: the trapezoidal rule on the sampled fuel,
+    brake and exhaust signals against the solver's exact integrals, and any heat source that is not the fuel."""
+    # the delivered brake work: with the motoring work on the input side, net + motoring = delivered
+    parts = {"brake": fu["kJ"].get("brake"), "exhaust": energy["exhaust"], "ambient": energy["ambient"],
+             "storage": energy["storage"],
+             "unburnt": None if eta_c is None else (1.0 - eta_c) * energy["fuel"],
+             "outside": sum(outside_kJ.values()),
+             # heat from a boundary outside the ambient came from beyond the fuel's balance: taken off again
+             "from_boundaries": -sum(energy.get("from_boundaries", {}).values()) or None}
+    fu["destinations_kJ"] = {k: v for k, v in parts.items() if v is not None}
+    fu["destinations_sum_kJ"] = sum(fu["destinations_kJ"].values())
+    fu["rest_kJ"] = fu["in_kJ"] - fu["destinations_sum_kJ"]
+    fu["eta_c"] = eta_c
 
 
 def _percent(part, whole):
@@ -347,6 +411,7 @@ def engine_summary(result, cycle=None, start=None) -> dict:
         "exhaust": sig("exhaust_power"),
         "ambient": ambient,
         "storage": sum(a.storage.values()) / 1e3,
+        "from_boundaries": _boundary_heat(terms, g),
     }
     out["fuel_utilisation"] = _fuel_utilisation(out["energy"], brake["delivered"] / 1e3 if brake else None)
     out["fuel_cut_s"] = _fuel_cut_time(t, obs, inputs)
@@ -359,6 +424,10 @@ def engine_summary(result, cycle=None, start=None) -> dict:
     out["friction"] = _friction_distribution(g, obs, work)
     # work done on something outside the model (the fuel pump's load): in the friction total, in no group
     out["friction_heat_outside_kJ"] = {fr.name: work[fr.name] / 1e3 for fr in g.frictions.values() if not fr.heat_to}
+    if out["fuel_utilisation"]:
+        eta_c = (float(model.parameter(COMBUSTION_EFFICIENCY))
+                 if COMBUSTION_EFFICIENCY in model.parameter_names else None)
+        _fuel_destinations(out["fuel_utilisation"], out["energy"], eta_c, out["friction_heat_outside_kJ"])
     out["key_nodes"] = key_nodes(g)
     out["warm_up"] = warm_up(result, out["key_nodes"])
     out["groups"] = group_audit(result, terms)
@@ -393,7 +462,7 @@ def engine_summary(result, cycle=None, start=None) -> dict:
                      "absorbs (its friction and pumping): the vehicle's brakes take it.")
     # where the run leaves what the model was checked against
     out["cautions"] = [c for c in (_cold_friction_note(g, obs), _boiling_coolant_note(model, obs),
-                                   fuel_loop_note(t, obs)) if c]
+                                   fuel_loop_note(t, obs), _exhaust_recovery_note(g, terms)) if c]
     notes.extend(out["cautions"])
     inexact = [name for name, grp in out["groups"].items() if not grp["exact"]]
     if inexact:

@@ -12,6 +12,8 @@ import math
 
 _FORMATS = {"kJ": "{:.1f}", "%": "{:.1f}", "degC": "{:.1f}", "kPa": "{:.2f}", "g": "{:.1f}", "s": "{:.1f}",
             "W": "{:.0f}", "K": "{:.2f}"}
+#: The fixed format of each unit's numbers, for other pages that show them (the comparison's differences).
+UNIT_FORMATS = _FORMATS
 
 
 def pointer(*parts) -> str:
@@ -57,6 +59,42 @@ def num(summary, unit, *path) -> dict:
     except (KeyError, IndexError, TypeError):
         v = None
     return {"value": v, "unit": unit, "key": key, "text": fmt(v, unit)}
+
+
+def result_rows(s) -> list[dict]:
+    """The run's results, for the top of the page: fuel [g], friction work [kJ] (total and rubbing), FMEP at the
+    last sample [kPa] (total and rubbing), when the first two key nodes (the coolant and the sump oil on the shipped
+    engines, as ``run`` prints them) reach 90 degC [s], and the energy closure.
+
+    A number cell carries its JSON pointer; a milestone reached at the start or never is text instead (0.0 s is
+    not a warm-up time, and an absent one is no number)."""
+    rows = []
+    if s.get("fuel_g") is not None:
+        rows.append({"label": "fuel [g]", **num(s, "g", "fuel_g")})
+    fk = s.get("friction_kJ", {})
+    for grp, label in (("total", "friction work [kJ]"), ("rubbing", "rubbing friction work (no pumps) [kJ]")):
+        if grp in fk:
+            rows.append({"label": label, **num(s, "kJ", "friction_kJ", grp)})
+    fm = s.get("final", {}).get("FMEP_kPa", {})
+    for grp, label in (("total", "total FMEP at the end [kPa]"), ("rubbing", "rubbing FMEP at the end [kPa]")):
+        if grp in fm:
+            rows.append({"label": label, **num(s, "kPa", "final", "FMEP_kPa", grp)})
+    nodes = (s.get("warm_up") or {}).get("nodes", {})
+    for n in list(nodes)[:2]:
+        reached = nodes[n]["reached_s"]
+        if "90" not in reached:
+            continue
+        t = reached["90"]
+        label = f"{n} reaches 90 degC [s]"
+        if t is None:
+            rows.append({"label": label, "text": "not in the run"})
+        elif t == 0:
+            rows.append({"label": label, "text": "at the start"})
+        else:
+            rows.append({"label": label, **num(s, "s", "warm_up", "nodes", n, "reached_s", "90")})
+    rows.append({"label": "energy closure (relative to the throughput)",
+                 **num(s, "relative", "energy", "closure_relative")})
+    return rows
 
 
 def run_rows(s) -> list[dict]:
@@ -110,6 +148,28 @@ def fuel_rows(s) -> list[dict]:
         return []
     return [{"quantity": k, "kJ": num(s, "kJ", "fuel_utilisation", "kJ", k),
              "percent": num(s, "%", "fuel_utilisation", "percent", k)} for k in fu["kJ"]]
+
+
+#: Labels of the fuel energy's destinations (summary ``fuel_utilisation.destinations_kJ``).
+DESTINATIONS = {"brake": "brake work delivered", "exhaust": "exhaust energy",
+                "ambient": "heat to the ambient (the coolant's through the radiator included)",
+                "storage": "heat stored in the engine", "unburnt": "unburnt fuel (1 - eta_c)",
+                "outside": "work leaving the model (friction heating no node: the fuel pump)",
+                "from_boundaries": "less the heat from boundaries outside the ambient (an exhaust heat exchanger)"}
+
+
+def fuel_destination_rows(s) -> list[dict]:
+    """Where the fuel energy went [kJ, % of the fuel (and motoring)], then their sum and what they miss; empty
+    without the destinations."""
+    fu = s.get("fuel_utilisation") or {}
+    if "destinations_kJ" not in fu:
+        return []
+    rows = [{"quantity": DESTINATIONS.get(k, k), **num(s, "kJ", "fuel_utilisation", "destinations_kJ", k)}
+            for k in fu["destinations_kJ"]]
+    rows.append({"quantity": "sum", "sum": True, **num(s, "kJ", "fuel_utilisation", "destinations_sum_kJ")})
+    rows.append({"quantity": "rest (sampled signals against the exact integrals)", "sum": True,
+                 **num(s, "kJ", "fuel_utilisation", "rest_kJ")})
+    return rows
 
 
 def group_rows(s) -> list[dict]:
