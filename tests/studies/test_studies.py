@@ -1,6 +1,7 @@
 """Every study on the demo engine (fast), the physics they must show, and their files; two on VIPER, short runs."""
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -67,6 +68,16 @@ def test_verdicts_carry_the_numbers(demo_results):
             in results["hot-vs-cold"].verdict)
     share = results["friction-fuel"].value("friction saving for 1 % fuel, share of cycle friction work")
     assert f"{share:.1f} %" in results["friction-fuel"].verdict
+
+
+def test_friction_groups_are_in_the_engines_order_and_notes_have_no_negative_zero(demo_results):
+    # crankshaft, reciprocating, valvetrain, auxiliary as every other table gives them, not alphabetical (audit S5)
+    from thermograph.graph.elements import FRICTION_GROUPS
+    _, results = demo_results
+    groups = [row[0] for row in results["hot-vs-cold"].table[1]]
+    assert groups == [g for g in FRICTION_GROUPS if g in groups] and len(groups) > 1
+    for r in results.values():
+        assert not any(re.search(r"(?<![\d.])-0(?![\d.])", note) for note in r.notes), r.name
 
 
 def test_friction_fuel_slope_is_the_demo_fuels_own(demo_results):

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import csv
 import io
+import math
+import re
 from pathlib import Path
 
 from markupsafe import Markup
@@ -36,6 +38,70 @@ def inline_code(text: str) -> Markup:
                            for i, p in enumerate(parts))
 
 
+#: Decimals a study shows for a value of each unit, the same down a column, so the changes a study is about
+#: (1-2 kJ of friction, 16 g of fuel) are digits of the table and its rows can be recomputed from it.
+UNIT_DECIMALS = {"kJ": 1, "g": 1, "kg": 4, "%": 2, "K": 2, "degC": 1, "s": 0, "kPa": 2, "W": 0, "x": 2,
+                 "g/kJ": 4, "kJ/K": 2}
+#: Significant digits of a column's largest magnitude for a unit not in :data:`UNIT_DECIMALS`.
+DIGITS = 4
+
+
+def fixed(v, decimals: int) -> str:
+    """``v`` with ``decimals`` decimals; never a negative zero; — for None or NaN; text as it is."""
+    if v is None or (isinstance(v, float) and v != v):
+        return "—"
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        return fmt(v)
+    text = f"{v:.{decimals}f}"
+    return text[1:] if text.startswith("-") and float(text) == 0 else text
+
+
+def decimals_for(unit: str, values) -> int:
+    """Decimals for numbers of ``unit``: :data:`UNIT_DECIMALS`, else :data:`DIGITS` significant digits of the
+    largest magnitude among ``values`` (0-6)."""
+    if unit in UNIT_DECIMALS:
+        return UNIT_DECIMALS[unit]
+    mags = [abs(v) for v in values if isinstance(v, (int, float)) and not isinstance(v, bool) and v == v and v]
+    if not mags:
+        return 2
+    return min(6, max(0, DIGITS - 1 - math.floor(math.log10(max(mags)))))
+
+
+def _unit_of(header: str) -> str:
+    """The unit a column header gives in brackets (``fuel [g]``), or ''."""
+    m = re.search(r"\[([^\]]*)\]\s*$", str(header))
+    return m.group(1) if m else ""
+
+
+def band_text(band, decimals: int) -> str:
+    """``low to high``, ``≥ low`` or ``≤ high``; — for an unbanded row."""
+    if band is None:
+        return "—"
+    lo, hi = band
+    if lo is not None and hi is not None:
+        return f"{fixed(lo, decimals)} to {fixed(hi, decimals)}"
+    return f"≥ {fixed(lo, decimals)}" if lo is not None else f"≤ {fixed(hi, decimals)}"
+
+
+def result_cells(rows) -> list[dict]:
+    """The Results table: each banded row (``study.json``) with value, thesis figure and band in its unit's
+    decimals, and whether it is inside the band."""
+    out = []
+    for r in rows:
+        d = decimals_for(r["unit"], [r["value"], r["thesis"], *(r.get("band") or ())])
+        out.append({**r, "value_text": fixed(r["value"], d), "thesis_text": fixed(r["thesis"], d),
+                    "band_text": band_text(r.get("band"), d),
+                    "in_band_text": {True: "yes", False: "no", None: ""}[r.get("in_band")]})
+    return out
+
+
+def detail_cells(columns, table) -> list[list[str]]:
+    """The Details table as text: fixed decimals per column (the unit in its header, else its magnitude)."""
+    cols = list(zip(*table)) if table else []
+    decimals = [decimals_for(_unit_of(c), cols[i] if i < len(cols) else ()) for i, c in enumerate(columns)]
+    return [[fixed(v, decimals[i]) if i < len(decimals) else fmt(v) for i, v in enumerate(r)] for r in table]
+
+
 def _caption(stem: str, plot) -> str:
     """A plot's title (the study's words) and the SVG file it is also written to."""
     title = plot.args[3] if getattr(plot, "args", None) and len(plot.args) > 3 and plot.args[3] else ""
@@ -45,12 +111,12 @@ def _caption(stem: str, plot) -> str:
 def render(result, engine: str = "", svgs: dict | None = None) -> str:
     svgs = {k: draw(v) for k, v in result.plots.items()} if svgs is None else svgs
     env = environment()
-    env.filters["cell"] = lambda v: fmt(v) if not isinstance(v, float) else (f"{v:.4g}" if v == v else "—")
     env.filters["rst"] = inline_code
     captions = {k: _caption(k, result.plots.get(k)) for k in svgs}
+    columns, table = list(result.table[0]), [list(r) for r in result.table[1]]
     return env.get_template("study.html.j2").render(
-        study=result, engine=engine, rows=result.rows, columns=list(result.table[0]), table=list(result.table[1]),
-        plots={k: Markup(v) for k, v in svgs.items()}, captions=captions)
+        study=result, engine=engine, rows=result_cells(result.banded_rows()), columns=columns,
+        table=detail_cells(columns, table), plots={k: Markup(v) for k, v in svgs.items()}, captions=captions)
 
 
 def write_study(result, out, engine: str = "") -> Path:

@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from thermograph.errors import GraphError
+from thermograph.graph.elements import FRICTION_GROUPS
 from thermograph.simulate.crossing import settles_below
 from thermograph.studies.plotting import cumulative_lines, time_lines
 from thermograph.studies.runner import StudyResult, Timer, interpolate_crossing, percent, require_fuel, thesis_row
@@ -129,7 +130,8 @@ def study(ctx) -> StudyResult:
                                                                                       cold.friction_total_J), "%"),
                  _row("main bearings' share of the cold-start rubbing friction work",
                       percent(cold.friction_of(mains), cold.rubbing_J), "%")]
-    groups = sorted(set(cold.groups_J) | set(hot.groups_J))
+    found = set(cold.groups_J) | set(hot.groups_J)  # in the order every other table gives the friction groups
+    groups = [grp for grp in FRICTION_GROUPS if grp in found] + sorted(found - set(FRICTION_GROUPS))
     table = (["friction group", "cold start [kJ]", "hot start [kJ]", "cold / hot"],
              [[grp, cold.groups_J.get(grp, 0) / 1e3, hot.groups_J.get(grp, 0) / 1e3,
                cold.groups_J.get(grp, 0) / hot.groups_J[grp] if hot.groups_J.get(grp) else None] for grp in groups])

@@ -166,7 +166,7 @@ def study(ctx, powers=POWERS) -> StudyResult:
         where = {k: (bal_s[k1]["terms"].get(k, 0.0) - bal_s[0]["terms"].get(k, 0.0)) / 1e3
                  for k in sorted(set(bal_s[k1]["terms"]) | set(bal_s[0]["terms"]))}
         notes.append("Change of each oil heat term at 1 kW against 0 W [kJ]: "
-                     + "; ".join(f"{k}: {v:+.0f}" for k, v in where.items()))
+                     + "; ".join(f"{k}: {round(v) or 0:+d}" for k, v in where.items()))  # no "-0"
     b1 = ben_s[k1] if k1 is not None else float("nan")
     r1 = ret_s[k1] if k1 is not None else float("nan")
     lower = np.isfinite(p1_s) and np.isfinite(p1_d) and p1_d < p1_s

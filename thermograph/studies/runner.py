@@ -71,7 +71,8 @@ class NotApplicable(GraphError):
 class StudyResult:
     """What a study found: the headline rows of ``study.json``, a detail table, plots and a verdict.
 
-    ``rows`` are ``{"quantity", "value", "unit", "thesis"}`` (DESIGN.md); ``table`` is
+    ``rows`` are ``{"quantity", "value", "unit", "thesis"}`` (DESIGN.md; ``study.json`` adds ``band`` and
+    ``in_band``, :meth:`banded_rows`); ``table`` is
     ``(columns, rows of values)``; ``plots`` maps a file stem to SVG text;
     ``definitions`` say exactly what each quantity is.
     """
@@ -94,9 +95,19 @@ class StudyResult:
                 return r["value"]
         raise KeyError(quantity)
 
+    def banded_rows(self) -> list[dict]:
+        """The rows with the band of :data:`thermograph.studies.thesis.REFERENCE` (``[low, high]``, either end
+        null when open; null for a row compared only) and ``in_band`` (true/false; null without a band)."""
+        from thermograph.studies.thesis import band_of, in_band
+        out = []
+        for r in self.rows:
+            band = band_of(self.name, r["quantity"])
+            out.append({**r, "band": list(band) if band is not None else None, "in_band": in_band(r["value"], band)})
+        return out
+
     def document(self) -> dict:
         """The ``study.json`` document."""
-        doc = {"study": self.name, "title": self.title, "rows": [dict(r) for r in self.rows],
+        doc = {"study": self.name, "title": self.title, "rows": self.banded_rows(),
                "verdict": self.verdict, "definitions": list(self.definitions), "notes": list(self.notes),
                "seconds": self.seconds, "applicable": self.applicable}
         if self.vehicle:

@@ -123,3 +123,16 @@ def within(value, band) -> bool | None:
         return None
     lo, hi = band
     return (lo is None or value >= lo) and (hi is None or value <= hi)
+
+
+def band_of(study: str, quantity: str):
+    """The band ``(low, high)`` of a study row (None: unbanded, a figure for comparison only)."""
+    ref = REFERENCE.get((study, quantity))
+    return None if ref is None else ref[1]
+
+
+def in_band(value, band) -> bool | None:
+    """:func:`within`, except that a banded figure the study could not produce (None) misses its band."""
+    if band is not None and value is None:
+        return False
+    return within(value, band)
