@@ -223,3 +223,22 @@ def test_measured_fmep_is_not_compared_while_the_engine_stands():
     out = without_friction_at_standstill(meas, setup)
     assert np.isnan(out.signals["FMEP:total"][3:6]).all() and np.isfinite(out.signals["FMEP:total"][:3]).all()
     assert np.isfinite(out.signals["T:sump"]).all()
+
+
+def test_residual_plots_have_the_sign_of_the_bias(monkeypatch):
+    # one convention on the page (audit R8): the errors table's bias is model - measured, and so are the residual
+    # plots; the fits keep measured - model internally. A smaller test-bed sump oil mass warms the measured sump
+    # early, so the model runs cold: a negative bias, and the residual points below zero by about as much.
+    from thermograph.compile import compile_graph
+    from thermograph.validate import report
+    from thermograph.validate.compare import compare
+    meas = measurements("sump_mass", {"k_sump_mass": 0.6}, TEMPERATURES, ANEDC, seed=2)
+    cmp = compare(compile_graph(engine()), meas)
+    calls = []
+    monkeypatch.setattr(report.svg, "lines", lambda series, *a, **kw: calls.append(series) or "<svg/>")
+    report._figures(cmp)
+    residual = dict(zip(cmp.signals, calls[1::2]))["T:sump"]  # a values plot, then a residual plot, per signal
+    label, _, values, _ = residual[0]
+    bias = cmp.overall["T:sump"]["bias"]
+    assert label == "model - measured" and bias < -1.0
+    assert np.mean(values) == pytest.approx(bias, rel=0.2)

@@ -384,8 +384,8 @@ def words(d: Diagnosis) -> tuple[str, list[str]]:
     tr = loc["trends"].get(worst)
     if tr:
         best = tr["drivers"][tr["best"]]
-        way = "rises" if best["direction"] > 0 else "falls"
-        lines.append(f"The residual of {worst} (measured - model) {way} with {tr['best']} "
+        way = "falls" if best["direction"] > 0 else "rises"  # direction is of measured - model
+        lines.append(f"The residual of {worst} (model - measured) {way} with {tr['best']} "
                      f"({100 * best['eta2']:.0f} % of its variance).")
     if loc.get("nodes"):
         top = loc["nodes"][0]

@@ -194,11 +194,12 @@ def _figures(cmp: Comparison, after_cmp=None) -> list[dict]:
         series = [("measured", t, y - off, "dots"), ("model", grid, model - off, "line")]
         if after_cmp is not None and s in after_cmp.result.observables:
             series.append(("model after --apply", grid, after_cmp.result.observables[s] - off, "dash"))
+        # shown as model - measured, the sign of the errors table's bias (the fits work on measured - model)
         tr, r = cmp.residual_at_samples(s)
-        res = [("measured - model", tr, r, "dots")]
+        res = [("model - measured", tr, -r, "dots")]
         if after_cmp is not None:
             ta, ra = after_cmp.residual_at_samples(s)
-            res.append(("after --apply", ta, ra, "dots"))
+            res.append(("after --apply", ta, -ra, "dots"))
         figs.append({"signal": s,
                      "values": Markup(svg.lines(series, "time [s]", f"{s} [{unit}]", bands=bands)),
                      "residual": Markup(svg.lines(res, "time [s]", f"residual [{cmp.units.get(s, '')}]",
@@ -212,7 +213,8 @@ def _trend_figures(trends) -> list[dict]:
         best = tr["best"]
         row = tr["drivers"][best]
         out.append({"signal": s, "driver": best, "eta2": row["eta2"],
-                     "svg": Markup(svg.lines([("bin mean residual", row["centres"], row["means"], "line")],
+                     "svg": Markup(svg.lines([("bin mean of model - measured", row["centres"],
+                                              [-m for m in row["means"]], "line")],
                                              best, f"{s} residual", width=360, height=200))})
     return out
 
