@@ -80,6 +80,19 @@ def test_audit_numbers_are_the_numbers_of_summary_json(workbook, cli_outputs):
     assert workbook["EnergyAudit"]["E3"].number_format == "0.0"
 
 
+def test_sheets_print_whole_and_wrapped_headers_have_room(workbook):
+    # LibreOffice keeps a saved row's height: a header wrapped on two lines was drawn over the first data row, and
+    # portrait pages split the Summary's columns and charts (audit R4, R7)
+    fd = workbook["FrictionDistribution"]
+    header = next(r for r in range(1, fd.max_row + 1) if fd.cell(r, 1).value == "friction term")
+    assert fd.row_dimensions[1].height >= 30 and fd.row_dimensions[header].height >= 30  # "share of FMEP [%]"
+    for name in ("Summary", "EnergyAudit", "FrictionDistribution", "WarmUp"):
+        ps = workbook[name].page_setup
+        assert (ps.orientation, ps.fitToWidth) == ("landscape", 1), name
+        assert workbook[name].sheet_properties.pageSetUpPr.fitToPage, name
+    assert workbook["Summary"].page_setup.fitToHeight == 1
+
+
 def test_equations_sheet_lists_every_term(workbook):
     rows = list(workbook["Equations"].iter_rows(min_row=2, values_only=True))
     nodes = {r[0] for r in rows}

@@ -25,6 +25,10 @@ TITLE_FONT = Font(bold=True, size=14)
 KJ, PCT, KPA, DEGC, TIME = "0.0", "0.0", "0.00", "0.0", "0.0"
 
 
+#: Height of one line of the 11 pt header font [points], and Excel's default column width [characters].
+LINE_PT, DEFAULT_WIDTH = 15.0, 8.43
+
+
 def _header(ws, row, names, widths=None):
     for col, name in enumerate(names, start=1):
         c = ws.cell(row, col, name)
@@ -32,6 +36,30 @@ def _header(ws, row, names, widths=None):
         c.alignment = Alignment(wrap_text=True, vertical="top")
     for col, w in enumerate(widths or (), start=1):
         ws.column_dimensions[chr(64 + col)].width = w
+    # the row as high as its longest wrapped header: LibreOffice does not grow a row for wrapped text in a saved
+    # file and drew the second line over the first data row
+    lines = 1
+    for col, name in enumerate(names, start=1):
+        if isinstance(name, str) and "{{" not in name:
+            width = ws.column_dimensions[chr(64 + col)].width or DEFAULT_WIDTH
+            words, n, used = name.split(), 1, 0
+            for word in words:  # greedy wrap on spaces, as both programs do
+                if used and used + 1 + len(word) > width * 1.1:  # bold text runs about 10 % wider
+                    n, used = n + 1, len(word)
+                else:
+                    used += len(word) + (1 if used else 0)
+            lines = max(lines, n)
+    if lines > 1:
+        ws.row_dimensions[row].height = LINE_PT * lines
+
+
+def _print_setup(ws, pages_tall=0):
+    """Landscape, one page wide and ``pages_tall`` long (0: as long as it needs): a sheet printed or exported to
+    PDF keeps its columns and charts whole (the default portrait pages split the Summary's charts and columns over
+    five pages)."""
+    ws.page_setup.orientation = "landscape"
+    ws.page_setup.fitToWidth, ws.page_setup.fitToHeight = 1, pages_tall
+    ws.sheet_properties.pageSetUpPr.fitToPage = True
 
 
 def _row(ws, row, cells, formats=None):
@@ -166,7 +194,8 @@ def build(path) -> Path:
          "{{ key_temperature_headers|join(',') }}", "time [s]", "temperature [degC]", 18, 9],
         ["Summary", "F23", "scatter", "Friction by group", "Timeseries", "time [s]",
          "{{ fmep_group_headers|join(',') }}", "time [s]", "FMEP [kPa]", 18, 9],
-        ["Summary", "F42", "bar", "Energies over the run", "Summary", "quantity", "energy [kJ]", None, "kJ", 18, 10],
+        # horizontal bars tall enough for a two-line label each: LibreOffice drops every other label otherwise
+        ["Summary", "F42", "bar", "Energies over the run", "Summary", "quantity", "energy [kJ]", None, "kJ", 18, 15],
         ["EnergyAudit", "I2", "bar_stacked", "Heat into each node group (negative: out to other groups)",
          "EnergyAudit", "node group", "sources [kJ],friction [kJ],from other groups [kJ],to other groups [kJ]",
          None, "kJ", 18, 10],
@@ -175,10 +204,13 @@ def build(path) -> Path:
         ["FrictionDistribution", "K19", "pie", "Friction work over the run by group", "FrictionDistribution",
          "group", "work over the run [kJ]", None, None, 12, 8],
         ["FrictionDistribution", "K36", "bar", "FMEP at the end by term", "FrictionDistribution", "friction term",
-         "FMEP at the end [kPa]", None, "kPa", 16, 9],
+         "FMEP at the end [kPa]", None, "kPa", 16, 16],
     ]
     for r, row in enumerate(charts, start=2):
         _row(ch, r, row)
+    _print_setup(ws, pages_tall=1)  # the Summary and its three charts on one page
+    for sheet in (ea, fd, wu):
+        _print_setup(sheet)
     path = Path(path)
     wb.save(path)
     return path
