@@ -109,7 +109,16 @@ def test_cli_compare_and_diagnose(tmp_path, capsys):
                 assert v["difference"] == pytest.approx(v["model"] - v["measured"], abs=1e-9)
     assert all(v["difference"] is None or v["difference"] > 0 for v in sump.values())
     assert any(v["difference"] is not None for v in sump.values()), "model and test bed both pass some level"
-    assert "Warm-up timing" in (tmp_path / "c" / "comparison.html").read_text()
+    page = (tmp_path / "c" / "comparison.html").read_text()
+    assert "Warm-up timing" in page
+    # the by-phase table has a header of phases and stages, units by signal, and says what a stage is (audit R9);
+    # a column of one unit has fixed decimals: the sump's RMSE in K to 0.01 (R11)
+    import re
+    by_phase = page[page.index("By phase and warm-up stage"):page.index("Warm-up timing")]
+    assert re.search(r"<tr><th>signal</th>(<th>[^<]+</th>)+<th>cold</th><th>warming</th><th>warm</th></tr>", by_phase)
+    assert "<td>T:sump [K]</td>" in by_phase and "cold below 50 degC" in by_phase
+    rmse = doc["errors"]["T:sump"]["overall"]["rmse"]
+    assert f'<td class="num">{rmse:.2f}</td>' in page
     assert main(["diagnose", "demo", "--measurements", str(f), "--out", str(tmp_path / "d"), "--apply", "1",
                  "--quiet"]) == 0
     doc = json.loads((tmp_path / "d" / "diagnosis.json").read_text())

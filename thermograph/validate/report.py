@@ -170,7 +170,20 @@ def _env() -> jinja2.Environment:
             return str(int(v))
         return f"{v:.{digits}g}"
     env.filters["num"] = num
+
+    def fixed(v, unit):
+        """A column of one unit in fixed decimals (RMSE 9.00 K, not '9' beside '8.54')."""
+        if v is None or (isinstance(v, float) and not math.isfinite(v)):
+            return "—"
+        places = _DECIMALS.get(unit, 3)
+        text = f"{v:.{places}f}"
+        return text if float(text) != 0 else f"{0:.{places}f}"  # no "-0.00"
+    env.filters["fixed"] = fixed
     return env
+
+
+#: Decimals of a column by its unit (K to 0.01 K, fuel to 0.0001 g/s ...; "ratio": RMSE over noise).
+_DECIMALS = {"K": 2, "degC": 2, "kPa": 2, "g/s": 4, "W": 1, "s": 0, "ratio": 2}
 
 
 def _heat_colour(v) -> str:
