@@ -97,6 +97,11 @@ def test_demo_film_heat_goes_somewhere_and_oil_sources_make_its_storage(cli_summ
     # a film stores nothing: its destinations add up to the friction heat generated in it (Eq. 5.16)
     assert sum(film["destinations"].values()) == pytest.approx(film["generated"], rel=1e-9)
     assert sum(film["destinations_percent"].values()) == pytest.approx(100.0, rel=1e-9)
+    # what heats the films, term by term, adds up to what is generated, each the share of its term's work that
+    # its heat_to gives the film (audit R17: 119 kJ generated against 99.5 kJ of main-bearing friction, unexplained)
+    assert sum(film["generated_by"].values()) == pytest.approx(film["generated"], rel=1e-12)
+    for name, kJ in film["generated_by"].items():
+        assert 0 < kJ <= cli_summary["friction"]["terms"][name]["work_kJ"] * (1 + 1e-12), name
     oil = cli_summary["oil_heat_sources"]
     assert oil["group"] == "oil"
     assert oil["in"] == pytest.approx(oil["storage"], rel=1e-9)

@@ -64,7 +64,9 @@ def _figures(result, summary: dict, terms) -> dict[str, Markup]:
                 if e.get(k) is not None}
         figs["fuel"] = plots.bars(vals, "energy over the cycle [kJ]")
     if summary.get("groups"):
-        figs["groups"] = plots.stacked_balance(summary["groups"])
+        by_term = summary.get("friction", {}).get("terms", {})
+        figs["groups"] = plots.stacked_balance(summary["groups"],
+                                               friction_groups={k: v["group"] for k, v in by_term.items()})
     fr = summary.get("friction", {})
     if fr.get("groups"):
         figs["friction_split"] = plots.donuts(

@@ -27,10 +27,12 @@ MAX_POINTS = 2500
 _counter = itertools.count(1)
 
 
-_SOURCES = ["#d62728", "#ff7f0e", "#ff9896", "#ffbb78", "#e7ba52"]
+# the energy-audit bars' families; none takes a friction group's colour (GROUP_COLOURS), which the friction heat
+# keeps there as in the donuts
+_SOURCES = ["#ff7f0e", "#e7ba52", "#ffbb78", "#ff9896", "#8c6d31"]
 _FRICTION = ["#9467bd", "#c5b0d5", "#6a3d9a", "#cab2d6", "#7b4173"]
-_GROUPS = ["#1f77b4", "#2ca02c", "#17becf", "#bcbd22", "#8c564b", "#e377c2", "#aec7e8", "#98df8a", "#9edae5",
-           "#c49c94", "#f7b6d2", "#dbdb8d", "#393b79", "#637939"]
+_GROUPS = ["#17becf", "#bcbd22", "#e377c2", "#aec7e8", "#98df8a", "#9edae5", "#c49c94", "#f7b6d2", "#dbdb8d",
+           "#393b79", "#637939", "#843c39", "#5254a3", "#b5cf6b"]
 
 
 def palette(names, fixed=None) -> dict[str, str]:
@@ -141,14 +143,21 @@ def temperatures_by_group(t, temps: dict[str, np.ndarray], groups: dict[str, lis
         return to_svg(fig)
 
 
-def stacked_balance(groups: dict[str, dict], colour_of=None) -> str:
+def stacked_balance(groups: dict[str, dict], colour_of=None, friction_groups=None) -> str:
     """Each node group's audit as two stacked bars: heat in (sources, friction, from other groups) and heat
-    out (to other groups, storage) [kJ]; the two bars are equally long when the group closes."""
+    out (to other groups, storage) [kJ]; the two bars are equally long when the group closes.
+
+    ``friction_groups`` (term -> friction group) draws the friction heat by group in the groups' colours, as the
+    donuts do: thirteen terms in five purples could not be told apart (the terms are in the tables)."""
     cats: list[str] = []
     rows = []
     for name, grp in groups.items():
         ins = [(f"source {k}", v) for k, v in grp["sources"].items() if v > 0]
-        ins += [(f"friction {k}", v) for k, v in grp["friction"].items() if v > 0]
+        friction: dict[str, float] = {}
+        for k, v in grp["friction"].items():
+            key = (friction_groups or {}).get(k, k)
+            friction[key] = friction.get(key, 0.0) + v
+        ins += [(f"friction {k}", v) for k, v in friction.items() if v > 0]
         ins += [(f"from {k}", v) for k, v in grp["exchange"].items() if v > 0]
         outs = [(f"to {k}", -v) for k, v in grp["exchange"].items() if v < 0]
         outs += [(f"source {k}", -v) for k, v in grp["sources"].items() if v < 0]
@@ -167,9 +176,11 @@ def stacked_balance(groups: dict[str, dict], colour_of=None) -> str:
     fams = list(dict.fromkeys(family(c) for c in cats))
     col = {}
     counts = {"source": 0, "friction": 0, "group": 0}
-    for f in fams:  # heat sources warm colours, friction purples, node groups the rest
-        kind = f.split(" ", 1)[0]
-        if kind in counts:
+    for f in fams:  # heat sources warm colours, friction purples (or its groups' own), node groups the rest
+        kind, _, rest = f.partition(" ")
+        if kind == "friction" and rest in GROUP_COLOURS:
+            col[f] = GROUP_COLOURS[rest]
+        elif kind in counts:
             pal = {"source": _SOURCES, "friction": _FRICTION, "group": _GROUPS}[kind]
             col[f] = pal[counts[kind] % len(pal)]
             counts[kind] += 1
@@ -185,7 +196,11 @@ def stacked_balance(groups: dict[str, dict], colour_of=None) -> str:
                 left = 0.0
                 for c, v in parts:
                     f = family(c)
+                    # hatched where heat leaves to another group; the legend's swatch is the plain colour
                     hatch = "//" if c.startswith("to ") else None
+                    if hatch and f not in seen:
+                        ax.barh(y + dy, 0, color=col[f], label=f)  # an empty bar for a solid legend entry
+                        seen.add(f)
                     lab = f if f not in seen else None
                     seen.add(f)
                     ax.barh(y + dy, v, left=left, height=0.34, color=col[f], edgecolor="white", lw=0.5,

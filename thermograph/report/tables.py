@@ -272,6 +272,8 @@ def film_rows(s) -> list[dict]:
         return []
     rows = [{"term": "friction heat generated in the films", **num(s, "kJ", "film_heat", "generated"),
              "share": None}]
+    for k in film.get("generated_by", {}):  # more than the main bearings' row when other terms heat the films
+        rows.append({"term": f"of which {k}", **num(s, "kJ", "film_heat", "generated_by", k), "share": None})
     for k in film["destinations"]:
         rows.append({"term": k, **num(s, "kJ", "film_heat", "destinations", k),
                      "share": num(s, "%", "film_heat", "destinations_percent", k)})

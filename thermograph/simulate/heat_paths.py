@@ -75,8 +75,9 @@ def film_heat_destinations(result, terms: list[Term]) -> dict | None:
     Returns
     -------
     dict
-        ``{"nodes": [...], "generated": kJ, "destinations": {label: kJ leaving the films},
-        "destinations_percent": {label: % of generated}, "exact": bool}``
+        ``{"nodes": [...], "generated": kJ, "generated_by": {friction term or source: kJ into the films},
+        "destinations": {label: kJ leaving the films}, "destinations_percent": {label: % of generated},
+        "exact": bool}``
         and, not for JSON, ``"power": {label: W over time}`` with ``"generated"`` among the labels.
     """
     g = result.model.graph
@@ -89,6 +90,7 @@ def film_heat_destinations(result, terms: list[Term]) -> dict | None:
     dest_P: dict[str, np.ndarray] = {}
     dest_E: dict[str, np.ndarray] = {}
     flow_P = np.zeros(len(t))
+    by: dict[str, float] = {}  # which terms heat the films: the main bearings' and others' (turbulent dissipation)
     exact = True
     for x in terms:
         if x.node not in films:
@@ -96,6 +98,7 @@ def film_heat_destinations(result, terms: list[Term]) -> dict | None:
         if x.kind in ("friction", "source"):
             gen_P = gen_P + x.power
             gen_E = gen_E + x.energy
+            by[x.name] = by.get(x.name, 0.0) + (float(x.energy[-1]) / 1e3 if len(t) else 0.0)
             exact = exact and x.exact
         elif x.kind == "flow":
             flow_P = flow_P - x.power
@@ -120,6 +123,6 @@ def film_heat_destinations(result, terms: list[Term]) -> dict | None:
     last = (lambda a: float(a[-1]) / 1e3) if len(t) else (lambda a: 0.0)
     gen = last(gen_E)
     dest = {k: last(v) for k, v in dest_E.items()}
-    return {"nodes": films, "generated": gen, "destinations": dest,
+    return {"nodes": films, "generated": gen, "generated_by": by, "destinations": dest,
             "destinations_percent": {k: 100.0 * v / gen if gen else None for k, v in dest.items()},
             "exact": exact, "power": {"generated": gen_P, **dest_P}}
