@@ -26,3 +26,16 @@ def test_friction_heat_is_drawn_by_group_in_the_groups_colours():
 def test_no_other_family_takes_a_friction_groups_colour():
     taken = {c.lower() for c in GROUP_COLOURS.values()}
     assert not taken & {c.lower() for c in _SOURCES + _GROUPS}
+
+
+def test_oil_heat_lines_keep_their_colour_whatever_the_legend_order():
+    # the VIPER's and the CVH's pages listed the exchanges in another order, and the palette followed the order
+    # (audit R22): "exchange with block" was orange on one page and blue on the other
+    from thermograph.report.plots import named_colours
+    viper = named_colours(["exchange with crank", "exchange with block", "exchange with head", "friction: crankshaft",
+                           "source: oil_heater"])
+    cvh = named_colours(["exchange with head", "friction: crankshaft", "exchange with block", "source: oil_heater"])
+    for name in ("exchange with block", "exchange with head", "friction: crankshaft"):
+        assert viper[name] == cvh[name], name
+    assert viper["friction: crankshaft"] == GROUP_COLOURS["crankshaft"]
+    assert len(set(viper.values())) == len(viper)  # and no two lines alike

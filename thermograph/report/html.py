@@ -97,7 +97,7 @@ def _figures(result, summary: dict, terms) -> dict[str, Markup]:
     if oil:
         series = dict(oil["series"])
         series["net (stored)"] = np.sum(list(oil["series"].values()), axis=0)
-        colours = plots.palette(list(series))
+        colours = plots.named_colours(list(series))  # by what each line is, the same on every engine's page
         colours["net (stored)"] = "#222222"
         figs["oil"] = plots.time_lines(t, series, "cumulative heat into the oil [kJ]", phases=phases,
                                        colours=colours, styles={"net (stored)": "--"}, emphasis=("net (stored)",))

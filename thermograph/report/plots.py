@@ -35,6 +35,36 @@ _GROUPS = ["#17becf", "#bcbd22", "#e377c2", "#aec7e8", "#98df8a", "#9edae5", "#c
            "#393b79", "#637939", "#843c39", "#5254a3", "#b5cf6b"]
 
 
+#: Colours of the shipped engines' node groups where a plot names them ("exchange with block"): the same in every
+#: report whatever the legend's order, so that the VIPER's and the CVH's pages read alike; none is a friction
+#: group's colour.
+NODE_GROUP_COLOURS = {"block": "#17becf", "head": "#ff7f0e", "piston": "#e377c2", "crank": "#bcbd22",
+                      "bearings": "#8c6d31", "sump": "#aec7e8", "coolant": "#393b79", "ambient": "#98df8a",
+                      "oil": "#c49c94", "valvetrain": "#ffbb78"}
+
+
+def named_colours(names) -> dict[str, str]:
+    """A colour for each legend name by what it names: a friction group (``friction: crankshaft``) its
+    :data:`GROUP_COLOURS` one, a node group (``exchange with block``) its :data:`NODE_GROUP_COLOURS` one, anything
+    else the next unused colour of the palette."""
+    out, used = {}, set()
+    for n in names:
+        words = n.replace(":", " ").split()
+        last = words[-1] if words else n
+        if "friction" in words and last in GROUP_COLOURS:
+            out[n] = GROUP_COLOURS[last]
+        elif last in NODE_GROUP_COLOURS:
+            out[n] = NODE_GROUP_COLOURS[last]
+        else:
+            continue
+        used.add(out[n])
+    spare = [c for c in _PALETTE + _GROUPS if c not in used and c not in GROUP_COLOURS.values()]
+    for n in names:
+        if n not in out:
+            out[n] = spare.pop(0) if spare else _PALETTE[len(out) % len(_PALETTE)]
+    return out
+
+
 def palette(names, fixed=None) -> dict[str, str]:
     """A colour for each name, stable for a given order; ``fixed`` colours first (e.g. GROUP_COLOURS)."""
     fixed = fixed or {}
