@@ -34,3 +34,13 @@ def test_missing_values_are_none_and_shown_as_a_dash():
 ])
 def test_display_format(value, unit, text):
     assert fmt(value, unit) == text
+
+
+def test_a_fixed_point_cycle_is_spelled_out():
+    # audit R21: the run page said only fixed:2000:30:1200
+    from thermograph.report.tables import run_rows
+    def cycle(s):
+        return next(r["text"] for r in run_rows(s) if r["label"] == "cycle")
+    assert cycle({"cycle": "fixed:2000:30:1200", "duration_s": 1200.0}) == \
+        "fixed:2000:30:1200 (2000 rev/min, 30 N m, 1200 s)"
+    assert cycle({"cycle": "anedc"}) == "anedc"

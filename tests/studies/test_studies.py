@@ -80,6 +80,15 @@ def test_friction_groups_are_in_the_engines_order_and_notes_have_no_negative_zer
         assert not any(re.search(r"(?<![\d.])-0(?![\d.])", note) for note in r.notes), r.name
 
 
+def test_a_study_names_the_car_only_where_it_drove_an_nedc_based_cycle(demo_results):
+    # local-temperature is a fixed-speed warm-up: its header named the NEDC's car all the same (audit S4)
+    from thermograph.engine.vehicle import vehicle_name
+    _, results = demo_results
+    car = vehicle_name(demo_engine())
+    assert car and results["hot-vs-cold"].vehicle == car
+    assert results["local-temperature"].vehicle == ""
+
+
 def test_friction_fuel_slope_is_the_demo_fuels_own(demo_results):
     # The demo's fuel is (brake + friction power) / (eta LHV) (conftest): its slope against friction work is
     # exactly 1 / (eta LHV) [g/kJ]; the study's finite difference must find it (thermal feedback cannot move a

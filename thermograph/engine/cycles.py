@@ -122,6 +122,10 @@ def parse_fixed(spec: str) -> DriveCycle:
 # Registry and statistics
 # ---------------------------------------------------------------------------
 
+#: The cycles computed from a vehicle's speed trace (the NEDC's), by name.
+VEHICLE_CYCLES = ("nedc", "anedc", "anedc-stop-start")
+
+
 @functools.lru_cache(maxsize=8)
 def _for_vehicle(name: str, vehicle) -> DriveCycle:
     """An NEDC-based cycle computed for ``vehicle`` (the shipped files are the VIPER's Jaguar XF's)."""
@@ -160,7 +164,7 @@ def get_cycle(spec, vehicle=None) -> DriveCycle:
         raise ThermographError(f"a cycle is a name, fixed:RPM:NM:SECONDS or a CSV path, got {spec!r}")
     key = spec.strip()
     low = key.lower()
-    if vehicle is not None and low in ("nedc", "anedc", "anedc-stop-start"):
+    if vehicle is not None and low in VEHICLE_CYCLES:
         return _for_vehicle(low, vehicle)
     if low == "nedc":
         return nedc()

@@ -97,10 +97,25 @@ def result_rows(s) -> list[dict]:
     return rows
 
 
+def _cycle_text(cycle) -> str:
+    """The cycle as the run names it, a fixed point spelled out: ``fixed:2000:30:1200 (2000 rev/min, 30 N m,
+    1200 s)``."""
+    if not cycle:
+        return "—"
+    parts = str(cycle).split(":")
+    if parts[0] == "fixed" and len(parts) == 4:
+        try:
+            rpm, nm, seconds = (float(p) for p in parts[1:])
+        except ValueError:
+            return str(cycle)
+        return f"{cycle} ({rpm:g} rev/min, {nm:g} N m, {seconds:g} s)"
+    return str(cycle)
+
+
 def run_rows(s) -> list[dict]:
     """Run summary: engine, cycle, start, duration, model size, solver statistics."""
     rows = [("engine", {"text": s.get("engine", ""), "value": s.get("engine", "")}),
-            ("cycle", {"text": s.get("cycle", "—"), "value": s.get("cycle")}),
+            ("cycle", {"text": _cycle_text(s.get("cycle")), "value": s.get("cycle")}),
             ("start", {"text": s.get("start", "—"), "value": s.get("start")}),
             ("duration [s]", num(s, "s", "duration_s"))]
     if s.get("fuel_cut_s"):

@@ -43,8 +43,7 @@ def run_study(name: str, graph, out=None, ctx: StudyContext | None = None, t_end
             try:
                 results.append(run_study(n, graph, folder, ctx, writer=writer))
             except NotApplicable as exc:  # a page that says why, not a failure
-                result = StudyResult(n, n, [], f"Not applicable to {graph.name}: {exc.message}", applicable=False,
-                                     vehicle=vehicle_name(graph))
+                result = StudyResult(n, n, [], f"Not applicable to {graph.name}: {exc.message}", applicable=False)
                 if folder is not None:
                     writer(result, folder, graph.name)
                 results.append(result)
@@ -56,8 +55,10 @@ def run_study(name: str, graph, out=None, ctx: StudyContext | None = None, t_end
         return results
     if name not in STUDIES:
         raise ThermographError(f"unknown study {name!r}: expected one of {', '.join(STUDIES)} or all")
+    asked = ctx.vehicle_cycles
     result = STUDIES[name](ctx)
-    result.vehicle = vehicle_name(graph)
+    # the car only where the study drove an NEDC-based cycle (a fixed-speed warm-up has none: audit S4)
+    result.vehicle = vehicle_name(graph) if ctx.vehicle_cycles > asked else ""
     if out is not None:
         if writer is None:
             raise ThermographError("run_study(out=...) needs a writer, e.g. thermograph.report.study_page.write_study")

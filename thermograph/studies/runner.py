@@ -154,6 +154,7 @@ class StudyContext:
         self.operating = op
         self.ambient_K = float(op.get("ambient_degC", DEFAULT_AMBIENT_DEGC)) + KELVIN
         self.runs = 0
+        self.vehicle_cycles = 0  # NEDC-based cycles asked for (they depend on the car)
 
     def study_engine(self):
         """The engine with every study knob (:func:`~thermograph.studies.transforms.study_engine`), built once."""
@@ -181,8 +182,10 @@ class StudyContext:
         return base.with_parameters(**changed) if changed else base
 
     def cycle(self, spec: str):
-        from thermograph.engine.cycles import get_cycle
+        from thermograph.engine.cycles import VEHICLE_CYCLES, get_cycle
         from thermograph.engine.vehicle import vehicle_of
+        if spec.strip().lower() in VEHICLE_CYCLES:
+            self.vehicle_cycles += 1  # the study's page then names the car these cycles were computed for
         return get_cycle(spec, vehicle=vehicle_of(self.graph))
 
     def hot_inputs(self, model) -> dict | None:
