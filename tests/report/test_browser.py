@@ -98,3 +98,14 @@ def test_at_800_px_nothing_widens_the_page(browser, viper_page):
                                                   "open": OPEN_ALL_WIDTH})
     assert rep.errors == []
     assert rep.probes["closed"] <= 800 and rep.probes["open"] <= 800, rep.probes
+
+
+def test_folded_sections_print_open(browser, viper_page):
+    # audit R13: a printed report had every collapsed section (39 of 40 node balances) as a one-line box
+    content = ("(() => { const d = [...document.querySelectorAll('details:not([open])')]; "
+               "return d.length && d.every(x => [...x.children].some(c => c.tagName !== 'SUMMARY' && "
+               "c.checkVisibility())) ? d.length : 0; })()")
+    screen, _ = browser.open(viper_page, probes={"shown": content})
+    paper, _ = browser.open(viper_page, probes={"shown": content}, media="print")
+    assert screen.probes["shown"] == 0  # folded on screen ...
+    assert paper.probes["shown"] > 10  # ... and every one of them open on paper

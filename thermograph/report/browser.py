@@ -138,13 +138,14 @@ class Chromium:
             self.events.append(msg)
 
     def open(self, path, width=1280, height=900, screenshot=None, settle: float = 0.3,
-             full_page: bool = True, probes: dict[str, str] | None = None) -> tuple[PageReport, str]:
+             full_page: bool = True, probes: dict[str, str] | None = None,
+             media: str | None = None) -> tuple[PageReport, str]:
         """Open a local file; return what happened and the page's DOM (outerHTML) after load.
 
         With ``screenshot`` (a path) a PNG of the full page (or of the first
         ``width`` x ``height`` pixels, ``full_page=False``) is written there.
         ``probes`` maps names to JavaScript expressions evaluated in the page
-        after load; their values are in ``PageReport.probes``.
+        after load; their values are in ``PageReport.probes``. ``media="print"`` lays the page out as it prints.
         """
         url = Path(path).resolve().as_uri()
         target = self.call("Target.createTarget", {"url": "about:blank"})["targetId"]
@@ -153,6 +154,8 @@ class Chromium:
             self.call(m, session=sid)
         self.call("Emulation.setDeviceMetricsOverride", {"width": width, "height": height,
                                                          "deviceScaleFactor": 1, "mobile": False}, sid)
+        if media:
+            self.call("Emulation.setEmulatedMedia", {"media": media}, sid)
         start = len(self.events)
         self.call("Page.navigate", {"url": url}, sid)
         deadline = time.monotonic() + self.timeout
