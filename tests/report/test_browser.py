@@ -109,3 +109,15 @@ def test_folded_sections_print_open(browser, viper_page):
     paper, _ = browser.open(viper_page, probes={"shown": content}, media="print")
     assert screen.probes["shown"] == 0  # folded on screen ...
     assert paper.probes["shown"] > 10  # ... and every one of them open on paper
+
+
+def test_fraction_parts_are_drawn_at_a_readable_size(browser, viper_page):
+    # audit R19: the conduction terms' nested denominators were about 6 px (script size) at 1280 px; the median
+    # denominator was half the text size, now four fifths of it or more
+    probe = ("(() => { document.querySelectorAll('details').forEach(d => d.open = true); "
+             "const h = [...document.querySelectorAll('mfrac')].map(f => f.lastElementChild"
+             ".getBoundingClientRect().height).filter(x => x > 0).sort((a, b) => a - b); "
+             "return [h.length, h[Math.floor(h.length / 2)], parseFloat(getComputedStyle(document.body).fontSize)]; })()")
+    rep, _ = browser.open(viper_page, probes={"frac": probe})
+    n, median, text = rep.probes["frac"]
+    assert n > 50 and median >= 0.75 * text, rep.probes

@@ -93,4 +93,6 @@ def to_mathml(expr, display: str = "block") -> str:
     # a visible dot between factors: the names are words, and side by side they would read as one
     body = _Printer({"mat_symbol_style": "plain", "mul_symbol": "dot"}).doprint(sp.sympify(expr) if not isinstance(expr, sp.Basic)
                                                            else expr)
-    return f'<math xmlns="{_NS}" display="{display}">{body}</math>'
+    # displaystyle: a fraction's parts at text size, not script size, inline too; the conduction terms'
+    # denominators (dx_a/k_a + dx_b/k_b) were about 6 px at 1280 px
+    return f'<math xmlns="{_NS}" display="{display}" displaystyle="true">{body}</math>'
