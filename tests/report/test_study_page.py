@@ -26,3 +26,16 @@ def test_results_in_their_units_decimals_and_wide_tables_scroll():
     assert f"<td>{0.5:.{d}f}</td><td>%</td><td>{1.0:.{d}f}</td>" in page
     assert page.count('<div class="scroll"><table>') == 2 and re.search(r"\.scroll \{[^}]*overflow-x: auto", page)
     assert re.search(r"body \{[^}]*padding: 0 1\.2em", page)  # a margin at 800 px, where max-width no longer does
+
+
+def test_a_reference_line_is_named_and_no_marker_is_cut(monkeypatch):
+    # audit S3: the oil-heating benefit plot drew a dashed 1 % line with no name, and the top marker half cut
+    from thermograph.report import study_plots
+    axes = []
+    real = study_plots.rp.to_svg
+    monkeypatch.setattr(study_plots.rp, "to_svg", lambda fig: axes.append(fig.axes[0]) or real(fig))
+    svg = study_plots.xy_lines({"a": ([0, 1, 2], [0.0, 0.5, 1.2])}, "x", "y", markers=True, hline=1.0,
+                               hline_label="1 % of fuel")
+    assert "1 % of fuel" in svg
+    lo, hi = axes[0].get_ylim()
+    assert hi >= 1.2 + 0.08 * 1.2 - 1e-9 and lo <= -0.08 * 1.2 + 1e-9  # 8 % of the range beyond each end

@@ -34,8 +34,8 @@ def cumulative_lines(t, series: dict, ylabel: str, title: str = "", extra: dict 
 
 
 def xy_lines(lines: dict, xlabel: str, ylabel: str, title: str = "", markers: bool = False,
-             hline: float | None = None, from_zero: bool = False) -> str:
-    """Lines of {label: (x, y)}."""
+             hline: float | None = None, from_zero: bool = False, hline_label: str | None = None) -> str:
+    """Lines of {label: (x, y)}; ``hline`` a dashed reference level, named in the legend by ``hline_label``."""
     with mpl.rc_context(rp.RC):
         fig = rp.figure()
         ax = fig.add_subplot()
@@ -44,9 +44,10 @@ def xy_lines(lines: dict, xlabel: str, ylabel: str, title: str = "", markers: bo
             xx, yy = rp.thin(np.asarray(x, float), np.asarray(y, float))
             ax.plot(xx, yy, lw=1.4, color=col[name], label=name, marker="o" if markers else None, ms=4)
         if hline is not None:
-            ax.axhline(hline, color="#777777", lw=0.8, ls="--")
+            ax.axhline(hline, color="#777777", lw=0.8, ls="--", label=hline_label)
         ax.set_xlabel(xlabel)
         ax.set_ylabel(ylabel)
+        ax.margins(y=0.08)  # a marker at the top or bottom value drawn whole
         if from_zero:
             ax.set_ylim(bottom=0)
         if title:

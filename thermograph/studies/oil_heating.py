@@ -184,7 +184,7 @@ def study(ctx, powers=POWERS) -> StudyResult:
     plots = {"benefit": xy_lines({"standard mist": (np.array(powers), ben_s), "mist decoupled": (np.array(powers),
                                                                                                    ben_d)},
                                  "heater power [W]", "fuel benefit [%]", "fuel benefit of sump heating (Fig. 6.21)",
-                                 markers=True, hline=1.0),
+                                 markers=True, hline=1.0, hline_label="1 % of fuel (the power for 1 %)"),
              "retained": xy_lines({"standard mist": (np.array(powers[1:]), ret_s[1:]),
                                    "mist decoupled": (np.array(powers[1:]), ret_d[1:])},
                                   "heater power [W]", "retained in the oil [%]",

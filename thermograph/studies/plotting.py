@@ -32,10 +32,10 @@ def cumulative_lines(t, series: dict, ylabel: str, title: str = "", extra: dict 
 
 
 def xy_lines(lines: dict, xlabel: str, ylabel: str, title: str = "", markers: bool = False,
-             hline: float | None = None, from_zero: bool = False) -> Plot:
-    """Lines of {label: (x, y)}."""
+             hline: float | None = None, from_zero: bool = False, hline_label: str | None = None) -> Plot:
+    """Lines of {label: (x, y)}; ``hline`` a dashed reference level, named by ``hline_label``."""
     return Plot("xy_lines", (lines, xlabel, ylabel, title), {"markers": markers, "hline": hline,
-                                                                "from_zero": from_zero})
+                                                                "from_zero": from_zero, "hline_label": hline_label})
 
 
 def bars(values: dict, xlabel: str, title: str = "") -> Plot:
