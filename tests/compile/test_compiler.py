@@ -31,7 +31,7 @@ def engine():
     g = EngineGraph("mini", displacement="V_d")
     g.input("N")
     g.input("T_amb")
-    Vd = g.parameter("V_d", 0.002, "m^3")
+    g.parameter("V_d", 0.002, "m^3")
     cp = g.parameter("cp_oil", 2100.0, "J/(kg K)")
     bore = g.parameter("bore", 0.0875, "m")
     area = g.parameter("A_liner", sp.pi * bore * 0.05, "m^2")

@@ -14,7 +14,7 @@ import pytest
 
 from thermograph.engine import cycles
 from thermograph.engine.cycles import (DriveCycle, anedc, cycle_statistics, fixed, get_cycle, nedc,
-                                       nedc_speed_trace, parse_fixed, plunge, standing_periods, stop_start)
+                                       nedc_speed_trace, parse_fixed, standing_periods, stop_start)
 from thermograph.errors import MeasurementError, ThermographError
 
 DATA = Path(cycles.__file__).parent / "data"
