@@ -121,3 +121,14 @@ def test_fraction_parts_are_drawn_at_a_readable_size(browser, viper_page):
     rep, _ = browser.open(viper_page, probes={"frac": probe})
     n, median, text = rep.probes["frac"]
     assert n > 50 and median >= 0.75 * text, rep.probes
+
+
+def test_node_names_in_the_model_graph_do_not_overlap(browser, viper_page):
+    # audit R18: head_intake and head_exhaust were drawn as one word, outer_plate_intake ran into jets
+    probe = ("(() => { const t = [...document.querySelectorAll('#graph svg text')].map(e => e.getBoundingClientRect())"
+             ".filter(r => r.width > 0); let n = 0; for (let a = 0; a < t.length; a++) for (let b = a + 1; "
+             "b < t.length; b++) { const A = t[a], B = t[b]; if (A.left < B.right - 1 && B.left < A.right - 1 && "
+             "A.top < B.bottom - 1 && B.top < A.bottom - 1) n++; } return [t.length, n]; })()")
+    rep, _ = browser.open(viper_page, probes={"graph": probe})
+    names, overlaps = rep.probes["graph"]
+    assert names > 40 and overlaps == 0, rep.probes

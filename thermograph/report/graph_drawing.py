@@ -49,6 +49,36 @@ def layout(G) -> dict:
     return nx.kamada_kawai_layout(U)
 
 
+#: Where a node's name may go, tried in order (offset in points, alignment): below, above, right, left, and
+#: twice as far below and above.
+_LABEL_SPOTS = (((0, -11), "center", "top"), ((0, 11), "center", "bottom"), ((9, 0), "left", "center"),
+                ((-9, 0), "right", "center"), ((0, -22), "center", "top"), ((0, 22), "center", "bottom"))
+
+
+def _place_labels(fig, ax, positions: dict) -> None:
+    """Each node's name at the first of :data:`_LABEL_SPOTS` where it overlaps no name placed before it (in
+    the renderer's own text extents), else below: names of nodes laid out close together ran into each other
+    (head_intake and head_exhaust read as one word)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    renderer = FigureCanvasAgg(fig).get_renderer()
+    placed = []
+    def label(node, x, y, spot):
+        (offset, ha, va) = spot
+        text = ax.annotate(node, (x, y), xytext=offset, textcoords="offset points", ha=ha, va=va, fontsize=7.5,
+                           zorder=4)
+        return text, text.get_window_extent(renderer).expanded(1.04, 1.1)
+
+    for node, (x, y) in positions.items():
+        for spot in _LABEL_SPOTS:
+            text, box = label(node, x, y, spot)
+            if not any(box.overlaps(b) for b in placed):
+                break
+            text.remove()
+        else:  # every spot taken: below, as before
+            text, box = label(node, x, y, _LABEL_SPOTS[0])
+        placed.append(box)
+
+
 def draw_graph(graph) -> str:
     """The engine graph as an ``<svg>`` element."""
     G = graph.to_networkx()
@@ -75,8 +105,7 @@ def draw_graph(graph) -> str:
             x, y = pos[node]
             ax.scatter([x], [y], s=150 if marker != "*" else 220, marker=marker, c=face, edgecolors="#333333",
                        linewidths=0.8, zorder=3)
-            ax.annotate(node, (x, y), xytext=(0, -11), textcoords="offset points", ha="center", va="top",
-                        fontsize=7.5, zorder=4)
+        _place_labels(fig, ax, {node: pos[node] for node in G.nodes})
         kinds_n = list(dict.fromkeys(d.get("kind") for _, d in G.nodes(data=True)))
         kinds_e = list(dict.fromkeys(d.get("kind") for _, _, d in G.edges(data=True)))
         handles = [Line2D([], [], ls="", marker=NODE_STYLE[k][0], markerfacecolor=NODE_STYLE[k][1],
