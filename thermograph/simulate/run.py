@@ -344,8 +344,9 @@ def _culprits(model, fault, s_cur) -> str:
 
 
 def _culprits_films_held(model, fault, last_good, inputs, s_cur) -> str:
-    """For a film balance without a solution: the terms not finite at the failing state with the films held at the
-    last good state's values (a friction row that turns NaN feeds the fuel, the gas heat and so every film)."""
+    """The terms not finite at the failing state with the streams, films and signals held at the last good state's
+    values: where a friction row turns NaN it feeds the fuel, the gas-side heat and so every film, and the films
+    (or every derivative) fail with it; held, only what fails at the state itself is named."""
     t, z, u = fault.t, fault.z, fault.u
     try:
         with np.errstate(all="ignore"):
