@@ -93,6 +93,15 @@ def test_sheets_print_whole_and_wrapped_headers_have_room(workbook):
     assert workbook["Summary"].page_setup.fitToHeight == 1
 
 
+def test_summary_rows_have_their_units_number_format(workbook):
+    # audit R5: 'solver wall time [s] 0.423923553000009', 'closure ... 5.95735544392779E-15' in General format
+    ws = workbook["Summary"]
+    formats = {ws.cell(r, 1).value: ws.cell(r, 2).number_format for r in range(5, ws.max_row + 1) if ws.cell(r, 1).value}
+    assert formats["closure relative to the throughput"] == "0.00E+00"
+    assert formats["solver wall time [s]"] == "0.000" and formats["throughput [kJ]"] == "0.0"
+    assert formats["right-hand side evaluations"] == "General"
+
+
 def test_equations_sheet_lists_every_term(workbook):
     rows = list(workbook["Equations"].iter_rows(min_row=2, values_only=True))
     nodes = {r[0] for r in rows}

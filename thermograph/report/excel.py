@@ -73,6 +73,21 @@ def _audit_rows(s) -> list[dict]:
     return out
 
 
+def _run_format(row) -> str:
+    """``sci`` (a closure), ``one`` (kJ, g: 0.0), ``three`` (a time in s: 0.000) or ``general`` (counts, text),
+    the formats of the Summary sheet's run rows; the cell keeps the exact value of ``summary.json``."""
+    key, label = row.get("key") or "", row.get("label", "")
+    if not isinstance(row.get("value"), float):
+        return "general"
+    if key.endswith(("closure_relative", "closure_kJ")):
+        return "sci"
+    if row.get("unit") in ("g", "kJ") or "[kJ]" in label:
+        return "one"
+    if "[s]" in label or row.get("unit") == "s":
+        return "three"
+    return "general"
+
+
 def workbook_context(result, summary: dict, equations: list[dict] | None = None) -> dict:
     """The names a template can use (see the default template for examples).
 
@@ -111,6 +126,8 @@ def workbook_context(result, summary: dict, equations: list[dict] | None = None)
     run += [{"label": r["label"], "value": r["value"], "unit": "", "key": r["key"]} for r in tables.closure_rows(s)]
     if s.get("fuel_g") is not None:  # the HTML page has it beside the energies
         run.append({"label": "fuel mass", "value": s["fuel_g"], "unit": "g", "key": "/fuel_g"})
+    for r in run:  # the number format of each row (the template has a row per format): as the HTML page shows it
+        r["format"] = _run_format(r)
     return {
         "s": s,
         "run": run,

@@ -81,20 +81,31 @@ def build(path) -> Path:
                 "closure {{ '%.2e'|format(s.energy.closure_relative) }} of the throughput: "
                 "{{ 'closes to better than 1e-6' if s.energy.closes else 'DOES NOT CLOSE to 1e-6' }}")
     _header(ws, 4, ["item", "value", "unit", "key"], [44, 22, 10, 36])
+    # one row per number format, chosen by r.format: closures in scientific notation, kJ and g to 0.1, times
+    # to 1 ms, counts and text as they are (a 15-digit float in General format read as noise)
+    cells = ["{{ r.label }}", "{{ r.value }}", "{{ r.unit }}", "{{ r.key }}"]
     ws["A5"] = "{% for r in run %}"
-    _row(ws, 6, ["{{ r.label }}", "{{ r.value }}", "{{ r.unit }}", "{{ r.key }}"])
-    ws["A7"] = "{% endfor %}"
-    _row(ws, 8, [None])
-    _header(ws, 9, ["quantity", "energy [kJ]", "unit", "key"])
-    ws["A10"] = "{% for r in energy %}"
-    _row(ws, 11, ["{{ r.label }}", "{{ r.value }}", "kJ", "{{ r.key }}"], [None, KJ])
-    ws["A12"] = "{% endfor %}"
-    _row(ws, 13, [None])
-    ws["A14"] = "notes"
-    ws["A14"].font = HEADER_FONT
-    ws["A15"] = "{% for note in notes %}"
-    ws["A16"] = "{{ note }}"
-    ws["A17"] = "{% endfor %}"
+    ws["A6"] = "{% if r.format == 'sci' %}"
+    _row(ws, 7, cells, [None, "0.00E+00"])
+    ws["A8"] = "{% elif r.format == 'one' %}"
+    _row(ws, 9, cells, [None, "0.0"])
+    ws["A10"] = "{% elif r.format == 'three' %}"
+    _row(ws, 11, cells, [None, "0.000"])
+    ws["A12"] = "{% else %}"
+    _row(ws, 13, cells)
+    ws["A14"] = "{% endif %}"
+    ws["A15"] = "{% endfor %}"
+    _row(ws, 16, [None])
+    _header(ws, 17, ["quantity", "energy [kJ]", "unit", "key"])
+    ws["A18"] = "{% for r in energy %}"
+    _row(ws, 19, ["{{ r.label }}", "{{ r.value }}", "kJ", "{{ r.key }}"], [None, KJ])
+    ws["A20"] = "{% endfor %}"
+    _row(ws, 21, [None])
+    ws["A22"] = "notes"
+    ws["A22"].font = HEADER_FONT
+    ws["A23"] = "{% for note in notes %}"
+    ws["A24"] = "{{ note }}"
+    ws["A25"] = "{% endfor %}"
     ws.freeze_panes = "A5"
 
     ea = wb.create_sheet("EnergyAudit")
