@@ -483,7 +483,7 @@ class _Builder(Declarations):
         self.solid("gallery_rail", [((S("GAL_RAIL") ** 2 - _PI / 4 * S("MAIN_GAL_DIA") ** 2) * S("MAIN_GAL_LEN"),
                                      "block")], "block", "boss of the main oil gallery beneath the jacket")
         pan = S("BLOCK_LEN") * S("CC_WIDTH") + 2 * (S("BLOCK_LEN") + S("CC_WIDTH")) * S("PAN_DEPTH")
-        self.solid("oil_pan", [(pan * S("PAN_TH"), "aluminium")], "sump", "oil pan (cast aluminium)")
+        self.solid("oil_pan", [(pan * S("PAN_TH"), "aluminium")], "oil_pan", "oil pan (cast aluminium)")
         L, H = S("BLOCK_LEN"), S("H_CAM_ZONE")
         gear = (S("NUM_IN_VALVE") * S("IN_VALVE_DIA") ** 3 + S("NUM_EX_VALVE") * S("EX_VALVE_DIA") ** 3) / 5
         self.solid("cam_carrier", [(S("CAM_SOLIDITY") * L * S("HEAD_WIDTH") * H, "head"),

@@ -39,7 +39,7 @@ _GROUPS = ["#17becf", "#bcbd22", "#e377c2", "#aec7e8", "#98df8a", "#9edae5", "#c
 #: report whatever the legend's order, so that the VIPER's and the CVH's pages read alike; none is a friction
 #: group's colour.
 NODE_GROUP_COLOURS = {"block": "#17becf", "head": "#ff7f0e", "piston": "#e377c2", "crank": "#bcbd22",
-                      "bearings": "#8c6d31", "sump": "#aec7e8", "coolant": "#393b79", "ambient": "#98df8a",
+                      "bearings": "#8c6d31", "oil_pan": "#aec7e8", "coolant": "#393b79", "ambient": "#98df8a",
                       "oil": "#c49c94", "valvetrain": "#ffbb78"}
 
 
