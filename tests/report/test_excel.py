@@ -102,6 +102,24 @@ def test_summary_rows_have_their_units_number_format(workbook):
     assert formats["right-hand side evaluations"] == "General"
 
 
+def test_line_charts_have_the_pages_order_and_colours(workbook, cli_summary):
+    # audit R6: the workbook's key temperatures came in the CSV's column order and Excel's colours
+    from thermograph.report.plots import GROUP_COLOURS, palette
+    charts = {ch.title.tx.rich.p[0].r[0].t: ch for ch in workbook["Summary"]._charts}
+    ts = workbook["Timeseries"]
+    header = {c.column_letter: c.value for c in ts[1]}
+
+    def series(chart):
+        return [(header[s.tx.strRef.f.split("!")[1].rstrip("1").lstrip("$").replace("$", "")],
+                 s.graphicalProperties.line.solidFill.srgbClr) for s in chart.series]
+    keys = cli_summary["key_nodes"]
+    temps = series(charts["Key temperatures"])
+    assert [h.split(" [")[0] for h, _ in temps] == [f"T:{n}" for n in keys]
+    assert ["#" + c.lower() for _, c in temps] == list(palette(keys).values())
+    friction = series(charts["Friction by group"])
+    assert ["#" + c.lower() for _, c in friction] == [GROUP_COLOURS[h.split(" [")[0][5:]] for h, _ in friction]
+
+
 def test_equations_sheet_lists_every_term(workbook):
     rows = list(workbook["Equations"].iter_rows(min_row=2, values_only=True))
     nodes = {r[0] for r in rows}

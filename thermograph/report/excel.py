@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from thermograph.report import tables
+from thermograph.report.plots import GROUP_COLOURS, palette
 from thermograph.report.xltemplate import render_workbook
 
 TEMPLATE = "audit_template.xlsx"
@@ -149,6 +150,11 @@ def workbook_context(result, summary: dict, equations: list[dict] | None = None)
         "key_temperature_headers": [header_of[f"T:{n}"] for n in s.get("key_nodes", []) if f"T:{n}" in header_of],
         "fmep_group_headers": [header_of[f"FMEP:{g}"] for g in (*s.get("friction", {}).get("groups", {}), "total")
                                if f"FMEP:{g}" in header_of],
+        # the HTML page's colours for the same series, in the same order
+        "key_temperature_colours": list(palette([n for n in s.get("key_nodes", [])
+                                                 if f"T:{n}" in header_of]).values()),
+        "fmep_group_colours": [GROUP_COLOURS.get(g, "#7f7f7f") for g in (*s.get("friction", {}).get("groups", {}),
+                                                                           "total") if f"FMEP:{g}" in header_of],
         "equations": eq_rows,
         "parameters": sorted(params.values(), key=lambda p: p["name"]),
         "notes": list(s.get("notes", [])) + _timeseries_notes(ts),

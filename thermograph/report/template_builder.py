@@ -198,13 +198,16 @@ def build(path) -> Path:
     pa.freeze_panes = "A2"
 
     ch = wb.create_sheet("_charts")
-    cols = ["sheet", "anchor", "type", "title", "data", "x", "y", "x_title", "y_title", "width_cm", "height_cm"]
-    _header(ch, 1, cols, [18, 8, 12, 30, 18, 16, 60, 14, 20, 10, 10])
+    cols = ["sheet", "anchor", "type", "title", "data", "x", "y", "x_title", "y_title", "width_cm", "height_cm",
+            "colours"]
+    _header(ch, 1, cols, [18, 8, 12, 30, 18, 16, 60, 14, 20, 10, 10, 40])
+    # the line charts in the HTML page's order and colours (the key nodes', the friction groups')
     charts = [
         ["Summary", "F4", "scatter", "Key temperatures", "Timeseries", "time [s]",
-         "{{ key_temperature_headers|join(',') }}", "time [s]", "temperature [degC]", 18, 9],
+         "{{ key_temperature_headers|join(',') }}", "time [s]", "temperature [degC]", 18, 9,
+         "{{ key_temperature_colours|join(',') }}"],
         ["Summary", "F23", "scatter", "Friction by group", "Timeseries", "time [s]",
-         "{{ fmep_group_headers|join(',') }}", "time [s]", "FMEP [kPa]", 18, 9],
+         "{{ fmep_group_headers|join(',') }}", "time [s]", "FMEP [kPa]", 18, 9, "{{ fmep_group_colours|join(',') }}"],
         # horizontal bars tall enough for a two-line label each: LibreOffice drops every other label otherwise
         ["Summary", "F42", "bar", "Energies over the run", "Summary", "quantity", "energy [kJ]", None, "kJ", 18, 15],
         ["EnergyAudit", "I2", "bar_stacked", "Heat into each node group (negative: out to other groups)",

@@ -259,7 +259,7 @@ class Renderer:
 
 # ---------------------------------------------------------------------- charts
 CHART_COLUMNS = ("sheet", "anchor", "type", "title", "data", "x", "y", "x_title", "y_title", "width_cm",
-                 "height_cm")
+                 "height_cm", "colours")
 CHART_TYPES = ("scatter", "line", "bar", "col", "bar_stacked", "col_stacked", "pie", "doughnut")
 
 
@@ -280,8 +280,9 @@ def _table(ws, x_header: str, patterns: list[str], where: str):
             if c.value != x_header:
                 continue
             headers = {cell.value: cell.column for cell in row if cell.value is not None}
-            ycols = [col for h, col in headers.items() if col != c.column and any(header_matches(h, p)
-                                                                                  for p in patterns)]
+            # the series in the order the patterns give them (the key nodes' order, as the HTML page plots them)
+            ycols = list(dict.fromkeys(col for p in patterns for h, col in headers.items()
+                                       if col != c.column and header_matches(h, p)))
             if not ycols:
                 continue
             last = c.row
@@ -298,7 +299,8 @@ def add_charts(wb, spec_ws) -> int:
     ``sheet`` and ``anchor`` cell where it goes, its ``type`` (one of
     :data:`CHART_TYPES`), ``title``, the ``data`` sheet, the header of the ``x``
     (or category) column, ``y`` as comma-separated header patterns (``T:*``),
-    axis titles and the size [cm]. A row whose ``y`` matches nothing adds no chart.
+    axis titles, the size [cm] and optional ``colours`` (comma-separated ``#rrggbb``, one per series in the
+    order of ``y``: the HTML page's colours). A row whose ``y`` matches nothing adds no chart.
     """
     from openpyxl.chart import BarChart, DoughnutChart, LineChart, PieChart, Reference, ScatterChart, Series
     rows = list(spec_ws.iter_rows(values_only=True))
@@ -353,6 +355,14 @@ def add_charts(wb, spec_ws) -> int:
             for col in ycols:
                 ch.add_data(Reference(ws, min_col=col, min_row=header_row, max_row=last), titles_from_data=True)
             ch.set_categories(cats)
+        colours = [c.strip().lstrip("#") for c in str(spec.get("colours") or "").split(",") if c.strip()]
+        if kind not in ("pie", "doughnut"):
+            for series, colour in zip(ch.series, colours):
+                if re.fullmatch(r"[0-9A-Fa-f]{6}", colour):
+                    if kind in ("scatter", "line"):
+                        series.graphicalProperties.line.solidFill = colour
+                    else:
+                        series.graphicalProperties.solidFill = colour
         if spec.get("title"):
             ch.title = str(spec["title"])
         if hasattr(ch, "x_axis") and kind not in ("pie", "doughnut"):
