@@ -109,6 +109,13 @@ def test_folded_sections_print_open(browser, viper_page):
     paper, _ = browser.open(viper_page, probes={"shown": content}, media="print")
     assert screen.probes["shown"] == 0  # folded on screen ...
     assert paper.probes["shown"] > 10  # ... and every one of them open on paper
+    # on a 700 px page the equations squeezed the name column to a letter a line (26 px): names keep 12em
+    narrowest = ("(() => { const w = [...document.querySelectorAll('details td:first-child')]"
+                 ".map(x => x.getBoundingClientRect().width).filter(x => x > 0); "
+                 "return [w.length, Math.min(...w), parseFloat(getComputedStyle(document.body).fontSize)]; })()")
+    paper, _ = browser.open(viper_page, width=700, probes={"names": narrowest}, media="print")
+    n, width, font = paper.probes["names"]
+    assert n > 100 and width >= 10 * font, paper.probes
 
 
 def test_fraction_parts_are_drawn_at_a_readable_size(browser, viper_page):
