@@ -100,6 +100,15 @@ def test_at_800_px_nothing_widens_the_page(browser, viper_page):
     assert rep.probes["closed"] <= 800 and rep.probes["open"] <= 800, rep.probes
 
 
+def _sizes(selector: str, measure: str) -> str:
+    """A probe: the ``measure`` (width, height) of every element ``selector`` picks that is drawn, ascending, and the
+    page's text size [px], with every folded section opened first."""
+    return ("(() => { document.querySelectorAll('details').forEach(d => d.open = true); "
+            f"const v = [...document.querySelectorAll('{selector}')].map(e => e.getBoundingClientRect().{measure})"
+            ".filter(x => x > 0).sort((a, b) => a - b); return [v, parseFloat(getComputedStyle(document.body)"
+            ".fontSize)]; })()")
+
+
 def test_folded_sections_print_open(browser, viper_page):
     # audit R13: a printed report had every collapsed section (39 of 40 node balances) as a one-line box
     content = ("(() => { const d = [...document.querySelectorAll('details:not([open])')]; "
@@ -110,24 +119,18 @@ def test_folded_sections_print_open(browser, viper_page):
     assert screen.probes["shown"] == 0  # folded on screen ...
     assert paper.probes["shown"] > 10  # ... and every one of them open on paper
     # on a 700 px page the equations squeezed the name column to a letter a line (26 px): names keep 12em
-    narrowest = ("(() => { const w = [...document.querySelectorAll('details td:first-child')]"
-                 ".map(x => x.getBoundingClientRect().width).filter(x => x > 0); "
-                 "return [w.length, Math.min(...w), parseFloat(getComputedStyle(document.body).fontSize)]; })()")
-    paper, _ = browser.open(viper_page, width=700, probes={"names": narrowest}, media="print")
-    n, width, font = paper.probes["names"]
-    assert n > 100 and width >= 10 * font, paper.probes
+    paper, _ = browser.open(viper_page, width=700, probes={"names": _sizes("details td:first-child", "width")},
+                            media="print")
+    widths, font = paper.probes["names"]
+    assert len(widths) > 100 and widths[0] >= 10 * font, (widths[:5], font)
 
 
 def test_fraction_parts_are_drawn_at_a_readable_size(browser, viper_page):
     # audit R19: the conduction terms' nested denominators were about 6 px (script size) at 1280 px; the median
     # denominator was half the text size, now four fifths of it or more
-    probe = ("(() => { document.querySelectorAll('details').forEach(d => d.open = true); "
-             "const h = [...document.querySelectorAll('mfrac')].map(f => f.lastElementChild"
-             ".getBoundingClientRect().height).filter(x => x > 0).sort((a, b) => a - b); "
-             "return [h.length, h[Math.floor(h.length / 2)], parseFloat(getComputedStyle(document.body).fontSize)]; })()")
-    rep, _ = browser.open(viper_page, probes={"frac": probe})
-    n, median, text = rep.probes["frac"]
-    assert n > 50 and median >= 0.75 * text, rep.probes
+    rep, _ = browser.open(viper_page, probes={"frac": _sizes("mfrac > :last-child", "height")})
+    heights, text = rep.probes["frac"]
+    assert len(heights) > 50 and heights[len(heights) // 2] >= 0.75 * text, (len(heights), text)
 
 
 def test_node_names_in_the_model_graph_do_not_overlap(browser, viper_page):

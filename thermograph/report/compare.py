@@ -18,7 +18,7 @@ import numpy as np
 
 from thermograph.errors import ThermographError
 from thermograph.report.files import atomic_write_text
-from thermograph.report.tables import UNIT_FORMATS, fmt, pointer, resolve
+from thermograph.report.tables import UNIT_FORMATS, fmt, no_negative_zero, pointer, resolve
 
 #: (section, path in the summary, unit): the quantities compared, in order; ``*`` expands over keys.
 QUANTITIES = (
@@ -85,8 +85,7 @@ def fixed_text(v, unit: str) -> str:
         return "—"
     if unit not in UNIT_FORMATS:
         return fmt(v, unit)
-    text = UNIT_FORMATS[unit].format(v)
-    return text[1:] if text.startswith("-") and float(text) == 0 else text
+    return no_negative_zero(UNIT_FORMATS[unit].format(v))
 
 
 def comparison(summaries: Sequence[Mapping], labels: Sequence[str] | None = None, reference: int = 0) -> dict:

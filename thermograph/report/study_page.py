@@ -19,7 +19,7 @@ from markupsafe import Markup
 from thermograph.report.files import atomic_write_text, write_json
 from thermograph.report.html import environment
 from thermograph.report.study_plots import render as draw
-from thermograph.report.tables import fmt
+from thermograph.report.tables import fmt, no_negative_zero
 
 
 def table_csv(columns, rows) -> str:
@@ -52,8 +52,7 @@ def fixed(v, decimals: int) -> str:
         return "—"
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         return fmt(v)
-    text = f"{v:.{decimals}f}"
-    return text[1:] if text.startswith("-") and float(text) == 0 else text
+    return no_negative_zero(f"{v:.{decimals}f}")
 
 
 def decimals_for(unit: str, values) -> int:

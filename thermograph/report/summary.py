@@ -187,24 +187,29 @@ def _cold_friction_note(g, obs) -> str | None:
             "terms' viscosity indices.")
 
 
-def _boundary_heat(terms, g, outside_ambient: bool = True) -> dict[str, float]:
-    """Net heat [kJ] into the engine from each boundary node, those outside the ambient (group ``ambient`` or
-    none) only by default: a heat exchanger on the exhaust, a test-cell supply; a boundary is a reservoir, so
-    this heat enters from outside the energy balance of the fuel."""
+def _boundary_heat(terms, g) -> dict[str, float]:
+    """Net heat [kJ] into the engine from each boundary node that exchanges any: the ambient, a heat exchanger on
+    the exhaust, a test-cell supply. A boundary is a reservoir, so outside the ambient this heat enters from
+    beyond the energy balance of the fuel."""
     out = {}
     for n in g.nodes.values():
-        if n.kind == "boundary" and not (outside_ambient and n.group in ("ambient", "")):
+        if n.kind == "boundary":
             q = -_heat_into(terms, g, lambda x, name=n.name: x.name == name) / 1e3
             if q:
                 out[n.name] = q
     return out
 
 
+def _outside_ambient(g, boundary_kJ) -> dict[str, float]:
+    """The boundaries' heat of :func:`_boundary_heat` without the ambient's (group ``ambient`` or none)."""
+    return {n: q for n, q in boundary_kJ.items() if g.nodes[n].group not in ("ambient", "")}
+
+
 #: The exhaust signal of the fuel's energy balance (Eq. 3.22): the engine-out exhaust enthalpy flow [W].
 EXHAUST_SIGNAL = "exhaust_power"
 
 
-def _exhaust_recovery_note(g, terms) -> str | None:
+def _exhaust_recovery_note(g, boundary_kJ) -> str | None:
     """A caution where a boundary whose temperature is the exhaust's (it reads ``exhaust_power``, directly or
     through a signal such as T_exhaust) gives heat to the engine: the exhaust energy is the engine-out
     exhaust_power, which no link debits, so that heat is counted twice (once in the exhaust, once in the engine)."""
@@ -216,7 +221,7 @@ def _exhaust_recovery_note(g, terms) -> str | None:
             if name not in reads and {s.name for s in expr.free_symbols} & reads:
                 reads.add(name)
                 changed = True
-    hot = {n: q for n, q in _boundary_heat(terms, g, outside_ambient=False).items()
+    hot = {n: q for n, q in boundary_kJ.items()
            if g.nodes[n].temperature is not None and {s.name for s in g.nodes[n].temperature.free_symbols} & reads
            and abs(q) >= 1.0}
     if not hot:
@@ -394,6 +399,7 @@ def engine_summary(result, cycle=None, start=None) -> dict:
     has_coolant = any(n.group == "coolant" for n in g.nodes.values())
     coolant = _heat_into(terms, g, lambda n: n.group == "coolant") / 1e3 if has_coolant else None
     ambient = _heat_into(terms, g, lambda n: n.kind == "boundary" and n.group in ("ambient", "")) / 1e3
+    boundary_kJ = _boundary_heat(terms, g)  # once, for the energies and the exhaust caution
     a = result.audit
     out["fuel_g"] = fuel_g
     out["energy"] = {
@@ -408,10 +414,10 @@ def engine_summary(result, cycle=None, start=None) -> dict:
         "friction": friction / 1e3,
         "pumping": sig("pumping_power"),
         "coolant": coolant,
-        "exhaust": sig("exhaust_power"),
+        "exhaust": sig(EXHAUST_SIGNAL),
         "ambient": ambient,
         "storage": sum(a.storage.values()) / 1e3,
-        "from_boundaries": _boundary_heat(terms, g),
+        "from_boundaries": _outside_ambient(g, boundary_kJ),
     }
     out["fuel_utilisation"] = _fuel_utilisation(out["energy"], brake["delivered"] / 1e3 if brake else None)
     out["fuel_cut_s"] = _fuel_cut_time(t, obs, inputs)
@@ -462,7 +468,7 @@ def engine_summary(result, cycle=None, start=None) -> dict:
                      "absorbs (its friction and pumping): the vehicle's brakes take it.")
     # where the run leaves what the model was checked against
     out["cautions"] = [c for c in (_cold_friction_note(g, obs), _boiling_coolant_note(model, obs),
-                                   fuel_loop_note(t, obs), _exhaust_recovery_note(g, terms)) if c]
+                                   fuel_loop_note(t, obs), _exhaust_recovery_note(g, boundary_kJ)) if c]
     notes.extend(out["cautions"])
     inexact = [name for name, grp in out["groups"].items() if not grp["exact"]]
     if inexact:

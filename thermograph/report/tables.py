@@ -16,6 +16,11 @@ _FORMATS = {"kJ": "{:.1f}", "%": "{:.1f}", "degC": "{:.1f}", "kPa": "{:.2f}", "g
 UNIT_FORMATS = _FORMATS
 
 
+def no_negative_zero(text: str) -> str:
+    """``-0.00`` as ``0.00``: a number rounded to zero in fixed decimals is no negative quantity."""
+    return text[1:] if text.startswith("-") and float(text) == 0 else text
+
+
 def pointer(*parts) -> str:
     """JSON pointer of a path (``~`` and ``/`` in names escaped as RFC 6901 asks)."""
     return "".join("/" + str(p).replace("~", "~0").replace("/", "~1") for p in parts)
